@@ -5,7 +5,7 @@
 //! # A guided tour
 //!
 //! 1. **A model**: [`model::Model::from_toml`] or [`model::Model::from_file`] validates a drive-train file (every
-//!    key in `data/README.md`); [`model::reference_model`] is the bundled synthetic ICE-1A vessel.
+//!    key in the README's "Model file reference"); [`model::reference_model`] is the bundled synthetic ICE-1A vessel.
 //! 2. **Assembly**: [`system::Assembly::new`] maps nodes, gears and the modal coordinates of distributed shafts
 //!    ([`shaft`], [`beam`]) to DOFs and builds M, C, K on one sparse pattern.
 //! 3. **Linear analyses** ([`linear`]): `modes`, `campbell`, `margin_check`, transfer functions and the forced
