@@ -13,16 +13,46 @@ use thiserror::Error;
 pub enum InputError {
     /// The file could not be read.
     #[error("{file}: cannot read the file: {reason}")]
-    Read { file: String, reason: String },
+    Read {
+        /// The path that could not be read, as displayed.
+        file: String,
+        /// The I/O error's message, e.g. `No such file or directory (os error 2)`.
+        reason: String,
+    },
     /// The file is not valid TOML.
     #[error("{file}:{line}:{column}: malformed TOML{near}: {message}")]
-    Syntax { file: String, line: usize, column: usize, near: String, message: String },
+    Syntax {
+        /// Path of the file, or the source name given to the parser (e.g. the bundled model's name).
+        file: String,
+        /// 1-based line of the error (1 when the parser gives no position).
+        line: usize,
+        /// 1-based column of the error, in characters (1 when the parser gives no position).
+        column: usize,
+        /// `` near `…` `` with the offending line trimmed (at most 60 characters) and a leading space, or empty
+        /// when that line is blank; printed right after "malformed TOML".
+        near: String,
+        /// The TOML parser's message, collapsed to one line.
+        message: String,
+    },
     /// A key is missing, unknown, of the wrong type or has a value that is not allowed.
     #[error("{file}: key `{key}`: {message}")]
-    Key { file: String, key: String, message: String },
+    Key {
+        /// Path of the file, or the source name given to the parser.
+        file: String,
+        /// Dotted path of the key, e.g. `operating.rated_speed_rpm` or `inertia[2].inertia`; `(top level)` or
+        /// `(document)` when the error concerns the whole file.
+        key: String,
+        /// What is wrong with it (missing, unknown, wrong type, out of range …), one line.
+        message: String,
+    },
     /// A command-line argument is not allowed.
     #[error("argument `{argument}`: {message}")]
-    Argument { argument: String, message: String },
+    Argument {
+        /// The argument as the user spells it, e.g. `--shard` or `--coupling`.
+        argument: String,
+        /// What is wrong with its value, one line.
+        message: String,
+    },
 }
 
 impl InputError {
@@ -42,18 +72,56 @@ impl InputError {
 pub enum ComputeError {
     /// A linear system was singular (or numerically so).
     #[error("{context}: the matrix is singular: {detail}")]
-    Singular { context: String, detail: String },
+    Singular {
+        /// What was being solved, e.g. "sparse LU".
+        context: String,
+        /// The solver's description of the failure (e.g. the pivot or the factorisation error).
+        detail: String,
+    },
     /// An eigenpair did not meet the residual tolerance.
     #[error(
         "{context}: eigenpair {index} (λ = {re:.6e} {im:+.6e}i) has residual {residual:.2e}, above the tolerance {tolerance:.1e}"
     )]
-    EigenResidual { context: String, index: usize, re: f64, im: f64, residual: f64, tolerance: f64 },
+    EigenResidual {
+        /// Which eigenproblem: "undamped modes" or "damped modes".
+        context: String,
+        /// 1-based number of the mode in ascending order of frequency (undamped: rigid-body modes included).
+        index: usize,
+        /// Real part of the eigenvalue λ: ω² for an undamped mode [rad²/s²], the decay rate (negative when
+        /// damped) for a damped mode [1/s].
+        re: f64,
+        /// Imaginary part of the eigenvalue λ: 0 for an undamped mode, the damped natural frequency for a damped
+        /// mode [rad/s].
+        im: f64,
+        /// The pair's relative residual, ‖K·x − λ·M·x‖/(‖K‖_F·‖x‖) or ‖Q(λ)·x‖/(‖K‖_F·‖x‖) for the damped
+        /// (quadratic) problem [-].
+        residual: f64,
+        /// The largest relative residual accepted ([`ModeOptions::residual_tolerance`]) [-].
+        ///
+        /// [`ModeOptions::residual_tolerance`]: crate::linear::ModeOptions::residual_tolerance
+        tolerance: f64,
+    },
     /// An iterative method did not converge.
     #[error("{context}: did not converge after {iterations} iterations (reached {reached:.2e}, wanted {wanted:.1e})")]
-    NoConvergence { context: String, iterations: usize, reached: f64, wanted: f64 },
+    NoConvergence {
+        /// What was iterated, e.g. "self-consistent frequency of damped mode 2" or "rig at ω = 69 rad/s: periodic
+        /// steady state".
+        context: String,
+        /// Number of iterations (or, for the rig, of excitation cycles) done before giving up.
+        iterations: usize,
+        /// Relative change at the last iteration (NaN when it was not measured) [-].
+        reached: f64,
+        /// The relative tolerance that was wanted [-].
+        wanted: f64,
+    },
     /// Any other numerical failure, described.
     #[error("{context}: {detail}")]
-    Failed { context: String, detail: String },
+    Failed {
+        /// What was attempted, e.g. "damped mode 3".
+        context: String,
+        /// What went wrong, in words.
+        detail: String,
+    },
 }
 
 impl ComputeError {
@@ -74,7 +142,12 @@ pub enum Error {
     Compute(#[from] ComputeError),
     /// Writing an output file failed (exit status 1).
     #[error("{path}: cannot write: {reason}")]
-    Output { path: String, reason: String },
+    Output {
+        /// The file or folder that could not be written, or `stdout`.
+        path: String,
+        /// The reason, from the I/O error, the serialiser or the plotting backend.
+        reason: String,
+    },
 }
 
 impl Error {
