@@ -76,10 +76,12 @@ pub struct EngineEntry {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InertiaEntry {
+    /// `name` (required): the node's name, unique among nodes, elements and gears; `ground` is reserved for the fixed
+    /// reference.
     pub name: String,
-    /// Polar mass moment of inertia [kg·m²].
+    /// `inertia` (required, > 0): polar mass moment of inertia (a propeller's includes entrained water) [kg·m²].
     pub inertia: f64,
-    /// Absolute damping to ground [N·m·s/rad].
+    /// `damping` (≥ 0, default 0): absolute viscous damping to ground [N·m·s/rad].
     #[serde(default)]
     pub damping: f64,
 }
@@ -88,12 +90,15 @@ pub struct InertiaEntry {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShaftEntry {
+    /// `name` (required): the element's name, unique among nodes, elements and gears.
     pub name: String,
+    /// `from` (required): the node at the `from` end, or `ground`; the twist is φ = θ_from − θ_to.
     pub from: String,
+    /// `to` (required): the node at the `to` end, or `ground`; not the `from` node.
     pub to: String,
-    /// Torsional stiffness [N·m/rad].
+    /// `stiffness` (required, > 0): torsional stiffness [N·m/rad].
     pub stiffness: f64,
-    /// Relative damping [N·m·s/rad].
+    /// `damping` (≥ 0, default 0): relative viscous damping between the two ends [N·m·s/rad].
     #[serde(default)]
     pub damping: f64,
 }
@@ -102,24 +107,29 @@ pub struct ShaftEntry {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DistributedShaftEntry {
+    /// `name` (required): the element's name, unique among nodes, elements and gears. Its output is the torque at the
+    /// `from` end; `NAME.from` and `NAME.to` are the two end torques.
     pub name: String,
+    /// `from` (required): the node at the `from` end, or `ground`.
     pub from: String,
+    /// `to` (required): the node at the `to` end, or `ground`; not the `from` node.
     pub to: String,
-    /// Length \[m\].
+    /// `length` (required, > 0): length L \[m\].
     pub length: f64,
-    /// Outer diameter \[m\].
+    /// `outer_diameter` (required, > 0): outer diameter D \[m\].
     pub outer_diameter: f64,
-    /// Inner (bore) diameter \[m\]; 0 for a solid shaft.
+    /// `inner_diameter` (0 ≤ d < D, default 0 = solid shaft): bore diameter d \[m\].
     #[serde(default)]
     pub inner_diameter: f64,
-    /// Shear modulus \[Pa\].
+    /// `shear_modulus` (required, > 0): shear modulus G \[Pa\].
     pub shear_modulus: f64,
-    /// Density [kg/m³].
+    /// `density` (required, > 0): density ρ [kg/m³].
     pub density: f64,
-    /// Number of retained flexible free-free modes (the rest is the exact residual compliance).
+    /// `modes` (0–200, default 3): number N of retained flexible free-free modes (the rest is the exact residual
+    /// compliance).
     #[serde(default = "default_shaft_modes")]
     pub modes: usize,
-    /// Modal damping ratio of the retained flexible modes [-].
+    /// `damping_ratio` (≥ 0, default 0): modal damping ratio of the retained flexible modes [-].
     #[serde(default)]
     pub damping_ratio: f64,
 }
@@ -132,10 +142,13 @@ fn default_shaft_modes() -> usize {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GearEntry {
+    /// `name` (required): the gear's name, unique among nodes, elements and gears.
     pub name: String,
+    /// `from` (required): the node on one side of the mesh (a rotating node, not `ground`).
     pub from: String,
+    /// `to` (required): the node on the other side (not `ground`, not the `from` node); θ_to = θ_from/ratio.
     pub to: String,
-    /// Speed ratio ω_from/ω_to [-], positive.
+    /// `ratio` (required, > 0): speed ratio ω_from/ω_to [-].
     pub ratio: f64,
 }
 
@@ -145,34 +158,42 @@ pub struct GearEntry {
 pub enum CouplingEntry {
     /// Constant stiffness and viscous damping.
     Linear {
+        /// `name` (required): the element's name, unique among nodes, elements and gears.
         name: String,
+        /// `from` (required): the node at the `from` end, or `ground`.
         from: String,
+        /// `to` (required): the node at the `to` end, or `ground`; not the `from` node.
         to: String,
-        /// [N·m/rad]
+        /// `stiffness` (required, > 0): torsional stiffness [N·m/rad].
         stiffness: f64,
-        /// [N·m·s/rad]
+        /// `damping` (≥ 0, default 0): viscous damping [N·m·s/rad].
         #[serde(default)]
         damping: f64,
     },
     /// Geislinger catalogue data: C_Tdyn(ω) and κ(ω), thesis eqs 2.13–2.18 (corrected ranges).
     Catalogue {
+        /// `name` (required): the element's name, unique among nodes, elements and gears.
         name: String,
+        /// `from` (required): the node of the inner member (engine side), or `ground`.
         from: String,
+        /// `to` (required): the node of the outer member, or `ground`; not the `from` node.
         to: String,
-        /// C_Tstat [N·m/rad]
+        /// `static_stiffness` (required, > 0): static stiffness C_Tstat [N·m/rad].
         static_stiffness: f64,
-        /// ω0 [rad/s]
+        /// `characteristic_frequency` (required, > 0): the catalogue's characteristic frequency ω0 [rad/s].
         characteristic_frequency: f64,
-        /// T_KN [N·m]
+        /// `nominal_torque` (required, > 0): nominal torque T_KN [N·m].
         nominal_torque: f64,
-        /// J1, added to node `from` [kg·m²]
+        /// `inner_inertia` (required, ≥ 0): inertia J1 of the inner member, added to node `from` [kg·m²].
         inner_inertia: f64,
-        /// J2, added to node `to` [kg·m²]
+        /// `outer_inertia` (required, ≥ 0): inertia J2 of the outer member, added to node `to` [kg·m²].
         outer_inertia: f64,
-        /// Physical model parameter file (hydraulic coupling) for the time domain, relative to this file.
+        /// `physical_model` (optional): path of the coupling parameter file of the hydraulic model used in the
+        /// time domain (`torvib ice`), relative to the model file.
         #[serde(default)]
         physical_model: Option<String>,
-        /// Number of cells of the physical model (its stiffness and nominal torque scale with it).
+        /// `cells` (≥ 1, only with `physical_model`; default the parameter file's): number of cells of the
+        /// physical model (its stiffness and nominal torque scale with it).
         #[serde(default)]
         cells: Option<usize>,
     },
@@ -236,12 +257,14 @@ pub struct PropellerEntry {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExcitationEntry {
+    /// `node` (required): the rotating node the torque acts on (not `ground`).
     pub node: String,
-    /// Order (cycles per revolution of the node).
+    /// `order` (required, > 0): cycles per revolution of that node [-].
     pub order: f64,
-    /// Torque amplitude [N·m].
+    /// `amplitude` (required, ≥ 0): torque amplitude [N·m].
     pub amplitude: f64,
-    /// Phase \[deg\].
+    /// `phase_deg` (default 0): phase of the harmonic (in the time domain T = amplitude·cos(order·θ + phase))
+    /// \[deg\].
     #[serde(default)]
     pub phase_deg: f64,
 }
