@@ -106,12 +106,22 @@ pub struct Element {
 /// Element physics.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ElementKind {
-    /// Lumped shaft: stiffness [N·m/rad] and relative damping [N·m·s/rad].
-    Shaft { stiffness: f64, damping: f64 },
+    /// Lumped shaft (`[[shaft]]`): a torsional spring with relative viscous damping.
+    Shaft {
+        /// Torsional stiffness, torque per unit twist φ = θ_from − θ_to [N·m/rad].
+        stiffness: f64,
+        /// Relative viscous damping, torque per unit twist rate φ̇ (0 when not given) [N·m·s/rad].
+        damping: f64,
+    },
     /// Uniform distributed shaft.
     DistributedShaft(UniformShaft),
-    /// Linear coupling: stiffness [N·m/rad], damping [N·m·s/rad].
-    LinearCoupling { stiffness: f64, damping: f64 },
+    /// Linear coupling (`[[coupling]]` with `kind = "linear"`): constant stiffness and viscous damping.
+    LinearCoupling {
+        /// Torsional stiffness, torque per unit twist φ = θ_from − θ_to [N·m/rad].
+        stiffness: f64,
+        /// Viscous damping, torque per unit twist rate φ̇ (0 when not given) [N·m·s/rad].
+        damping: f64,
+    },
     /// Geislinger catalogue coupling (frequency-dependent).
     CatalogueCoupling(CatalogueCoupling),
 }

@@ -25,9 +25,19 @@ use faer::c64;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Dof {
     /// The angle of a gear group, measured at its first node \[rad\].
-    Node { node: usize },
+    Node {
+        /// Index in [`Model::nodes`] of the group's first node (the smallest index among the nodes joined by
+        /// gears); the DOF is that node's angle.
+        node: usize,
+    },
     /// Modal coordinate `mode` of distributed shaft `element` \[rad\].
-    ShaftMode { element: usize, mode: usize },
+    ShaftMode {
+        /// Index in [`Model::elements`] of the distributed shaft.
+        element: usize,
+        /// Number of the free-free mode cos(nπx/L): 0 for the rigid-body mode, 1 … N for the retained flexible
+        /// modes.
+        mode: usize,
+    },
 }
 
 /// A linear combination Σ coeff·q_dof.

@@ -11,9 +11,18 @@ pub enum OutputKind {
     /// Angular speed of a node (vibratory part) [rad/s].
     NodeSpeed,
     /// Torque transmitted by a lumped element, k·φ + c·φ̇ with φ = θ_from − θ_to [N·m].
-    ElementTorque { element: usize },
+    ElementTorque {
+        /// Index in [`Model::elements`](crate::model::Model::elements) of the shaft or coupling.
+        element: usize,
+    },
     /// Torque at one end of a distributed shaft (positive when transmitted from `from` to `to`) [N·m].
-    ShaftEndTorque { element: usize, to_end: bool },
+    ShaftEndTorque {
+        /// Index in [`Model::elements`](crate::model::Model::elements) of the distributed shaft.
+        element: usize,
+        /// `false` for the torque at the `from` end (output `NAME` and `NAME.from`), `true` for the torque
+        /// delivered at the `to` end (output `NAME.to`).
+        to_end: bool,
+    },
 }
 
 /// How the DOF combination becomes the output at frequency ω.
@@ -24,7 +33,12 @@ pub enum TorqueLaw {
     /// iω times the combination (a rate).
     Rate,
     /// (k + iωc)·φ with φ the combination (the twist).
-    Spring { stiffness: f64, damping: f64 },
+    Spring {
+        /// The element's torsional stiffness k [N·m/rad].
+        stiffness: f64,
+        /// The element's viscous damping c [N·m·s/rad].
+        damping: f64,
+    },
     /// C_Tdyn(ω)(1 + iκ(ω))·φ.
     Catalogue(CatalogueCoupling),
 }
