@@ -12,6 +12,7 @@ pub use commands::run;
 #[derive(Debug, Parser)]
 #[command(name = "torvib", version, about, long_about = None)]
 pub struct Cli {
+    /// The command to run, with its arguments.
     #[command(subcommand)]
     pub command: Command,
 }
@@ -108,6 +109,7 @@ pub enum Command {
         /// Number of modes of each kind (lowest first); default: all for small models, 12 otherwise.
         #[arg(long)]
         count: Option<usize>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -133,6 +135,7 @@ pub enum Command {
         /// Number of damped modes (default: all for small models, 12 otherwise).
         #[arg(long)]
         count: Option<usize>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -141,6 +144,7 @@ pub enum Command {
     Margin {
         /// Model file (TOML); the bundled reference drive train when omitted.
         model: Option<PathBuf>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -174,6 +178,7 @@ pub enum Command {
         /// Operating speed \[rpm\] (propeller damping); default: rated speed, else 0.
         #[arg(long)]
         speed_rpm: Option<f64>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -192,6 +197,7 @@ pub enum Command {
         /// Number of speeds.
         #[arg(long, default_value_t = 201)]
         steps: usize,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -220,6 +226,7 @@ pub enum Command {
         /// Retained flexible modes N.
         #[arg(long, default_value_t = 5)]
         modes: usize,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -231,6 +238,7 @@ pub enum Command {
         /// Frequencies [rad/s], comma separated (default 0.05·ω0 … 2·ω0, 20 points).
         #[arg(long, value_delimiter = ',')]
         omega_rad_s: Option<Vec<f64>>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -239,6 +247,7 @@ pub enum Command {
     Coupling {
         /// Coupling parameter file (TOML); the bundled BC 110/10/45 when omitted.
         coupling: Option<PathBuf>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -249,8 +258,10 @@ pub enum Command {
     Rig {
         /// Coupling parameter file (TOML); the bundled BC 110/10/45 when omitted.
         coupling: Option<PathBuf>,
+        /// Options of the virtual test rig: frequencies, amplitude, cells, C_d, spring height, tolerances.
         #[command(flatten)]
         rig: RigArgs,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -262,8 +273,10 @@ pub enum Command {
         /// Also fit the slit area (radial clearance).
         #[arg(long)]
         fit_slit_area: bool,
+        /// Options of the virtual test rig: frequencies, amplitude, cells, C_d, spring height, tolerances.
         #[command(flatten)]
         rig: RigArgs,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,
     },
@@ -284,11 +297,13 @@ pub enum Command {
     Ice {
         /// Model file (TOML); the bundled reference drive train when omitted.
         model: Option<PathBuf>,
+        /// Options of the ice analysis: class, case, coupling model, propeller law, speeds, tolerance.
         #[command(flatten)]
         ice: IceArgs,
         /// Also write the time series (CSV), the plots (SVG) and an HTML page into DIR.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         output: OutputArgs,
     },
@@ -323,6 +338,7 @@ pub enum Command {
         /// Run only shard I of N (cases with index ≡ I mod N), e.g. `--shard 3/16`.
         #[arg(long)]
         shard: Option<String>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         output: OutputArgs,
     },
@@ -331,6 +347,7 @@ pub enum Command {
     IceMerge {
         /// Shard JSON files.
         files: Vec<PathBuf>,
+        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         output: OutputArgs,
     },
