@@ -21,6 +21,8 @@
 //! `cargo run --release --example chain_modes` (and `campbell_table`, `coupling_rig`, `ice_case`) shows each step
 //! in under 100 lines.
 
+// Every public item is documented, physical quantities with their unit (clippy -D warnings enforces it).
+#![warn(missing_docs)]
 // Index loops over matrices read like the mathematics they implement.
 #![allow(clippy::needless_range_loop)]
 
