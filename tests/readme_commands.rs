@@ -2,8 +2,9 @@
 //! - every shell command in its ```sh blocks runs as printed, in order, in a fresh directory, with `torvib`
 //!   (and `cargo run --release --`) resolving to the binary under test (`cargo test` itself, this run, and
 //!   `cargo bench` are the only lines not executed);
-//! - every ```text block that follows a ```sh block is an excerpt of that block's last command's output: each of
-//!   its lines is found in one output line, `…` standing for any text;
+//! - `cargo run --release --example NAME` runs the example binary that `cargo test` built beside this test;
+//! - every ```text block that follows a ```sh block is an excerpt of that block's output: each of its lines is
+//!   found in one output line, `…` standing for any text and white space squeezed;
 //! - every ```toml block is a model file that `torvib modes` accepts;
 //! - the model file reference lists every key the program reads from a model or coupling file, and only those.
 use std::collections::BTreeSet;
@@ -84,6 +85,8 @@ fn readme_shell_commands_run_as_printed_and_print_the_excerpts() {
     std::fs::create_dir_all(&bin).unwrap();
     std::os::unix::fs::symlink(env!("CARGO_BIN_EXE_torvib"), bin.join("torvib")).unwrap();
     let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    // target/<profile>/deps/readme_commands-HASH → target/<profile>/examples
+    let examples = std::env::current_exe().unwrap().parent().unwrap().parent().unwrap().join("examples");
     let (mut ran, mut excerpts) = (0, 0);
     for (i, b) in bl.iter().enumerate() {
         if b.lang != "sh" {
@@ -94,20 +97,31 @@ fn readme_shell_commands_run_as_printed_and_print_the_excerpts() {
             if line.starts_with("cargo test") || line.starts_with("cargo bench") {
                 continue;
             }
-            let cmd = line.replace("cargo run --release -- ", "torvib ");
-            assert!(cmd.starts_with("torvib "), "a README command this test cannot run: {line}");
+            let cmd = match line.strip_prefix("cargo run --release --example ") {
+                // the examples are built by `cargo test` beside this test's own profile directory
+                Some(name) => {
+                    let exe = examples.join(name.trim());
+                    assert!(exe.exists(), "example binary {} not built (run the whole `cargo test`)", exe.display());
+                    exe.display().to_string()
+                }
+                None => line.replace("cargo run --release -- ", "torvib "),
+            };
+            assert!(
+                cmd.starts_with("torvib ") || cmd.starts_with(&examples.display().to_string()),
+                "a README command this test cannot run: {line}"
+            );
             let out = Command::new("sh").args(["-c", &cmd]).current_dir(&dir).env("PATH", &path).output().unwrap();
             let code = out.status.code().unwrap_or(-1);
             // exit 1 is a documented verdict (a failed margin check), not an error
             assert!(code == 0 || code == 1, "`{line}` exited {code}: {}", String::from_utf8_lossy(&out.stderr));
-            last = String::from_utf8_lossy(&out.stdout).into_owned();
+            last += &String::from_utf8_lossy(&out.stdout);
             ran += 1;
         }
         if let Some(next) = bl.get(i + 1).filter(|n| n.lang == "text") {
             for ex in next.lines.iter().filter(|l| !l.trim().is_empty()) {
                 assert!(
                     last.lines().any(|l| matches(ex, l)),
-                    "README excerpt line not in the output of block {i}'s last command:\n{ex}\n--- output:\n{last}"
+                    "README excerpt line not in the output of block {i}'s commands:\n{ex}\n--- output:\n{last}"
                 );
                 excerpts += 1;
             }

@@ -1,6 +1,9 @@
 //! The command-line application: argument definitions and the commands, each returning what to print and
 //! the exit status. `src/main.rs` only parses, calls [`run`] and prints.
 
+// clap prints these doc comments as `--help`: a unit in brackets is text for the user, not an intra-doc link
+#![allow(rustdoc::broken_intra_doc_links)]
+
 mod commands;
 
 use clap::{Args, Parser, Subcommand};
@@ -47,7 +50,7 @@ pub struct RigArgs {
     /// Discharge coefficient C_d (0 < C_d ≤ 1).
     #[arg(long, allow_negative_numbers = true)]
     pub discharge_coefficient: Option<f64>,
-    /// Spring height \[m\] (overrides the file and its calibration).
+    /// Spring height [m] (overrides the file and its calibration).
     #[arg(long, allow_negative_numbers = true)]
     pub spring_height: Option<f64>,
     /// Solver relative tolerance.
@@ -83,7 +86,7 @@ pub struct IceArgs {
     /// Set-point speeds scaled by this factor.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed_factor: f64,
-    /// Simulated time after the last contact \[s\].
+    /// Simulated time after the last contact [s].
     #[arg(long, default_value_t = 2.0)]
     pub after: f64,
     /// Solver relative tolerance.
@@ -103,7 +106,7 @@ pub enum Command {
     Modes {
         /// Model file (TOML); the bundled reference drive train when omitted.
         model: Option<PathBuf>,
-        /// Operating speed of the speed node \[rpm\] (propeller damping); default: rated speed, else 0.
+        /// Operating speed of the speed node [rpm] (propeller damping); default: rated speed, else 0.
         #[arg(long)]
         speed_rpm: Option<f64>,
         /// Number of modes of each kind (lowest first); default: all for small models, 12 otherwise.
@@ -119,10 +122,10 @@ pub enum Command {
     Campbell {
         /// Model file (TOML); the bundled reference drive train when omitted.
         model: Option<PathBuf>,
-        /// First speed \[rpm\] (default 0).
+        /// First speed [rpm] (default 0).
         #[arg(long)]
         from_rpm: Option<f64>,
-        /// Last speed \[rpm\] (default 1.3 × the maximum operating speed).
+        /// Last speed [rpm] (default 1.3 × the maximum operating speed).
         #[arg(long)]
         to_rpm: Option<f64>,
         /// Number of speeds, evenly spaced, ends included (default 201).
@@ -163,10 +166,10 @@ pub enum Command {
         /// for the end torques of a distributed shaft.
         #[arg(long)]
         output: String,
-        /// First frequency \[Hz\] (default: a tenth of the first natural frequency).
+        /// First frequency [Hz] (default: a tenth of the first natural frequency).
         #[arg(long)]
         from_hz: Option<f64>,
-        /// Last frequency \[Hz\] (default: 1.5 × the sixth natural frequency, or the highest).
+        /// Last frequency [Hz] (default: 1.5 × the sixth natural frequency, or the highest).
         #[arg(long)]
         to_hz: Option<f64>,
         /// Number of frequencies, ends included.
@@ -175,7 +178,7 @@ pub enum Command {
         /// Logarithmic spacing.
         #[arg(long)]
         log: bool,
-        /// Operating speed \[rpm\] (propeller damping); default: rated speed, else 0.
+        /// Operating speed [rpm] (propeller damping); default: rated speed, else 0.
         #[arg(long)]
         speed_rpm: Option<f64>,
         /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
@@ -188,10 +191,10 @@ pub enum Command {
     Forced {
         /// Model file (TOML); the bundled reference drive train when omitted.
         model: Option<PathBuf>,
-        /// First speed \[rpm\] (default: the minimum operating speed × 0.8).
+        /// First speed [rpm] (default: the minimum operating speed × 0.8).
         #[arg(long)]
         from_rpm: Option<f64>,
-        /// Last speed \[rpm\] (default: the maximum operating speed × 1.2).
+        /// Last speed [rpm] (default: the maximum operating speed × 1.2).
         #[arg(long)]
         to_rpm: Option<f64>,
         /// Number of speeds.
@@ -208,16 +211,16 @@ pub enum Command {
         after_help = "Example:\n  torvib beam --length 0.3 --height 0.0605 --width 0.06 --youngs-modulus 2.1e11 --density 7850 --modes 4"
     )]
     Beam {
-        /// Length L \[m\].
+        /// Length L [m].
         #[arg(long)]
         length: f64,
-        /// Section height H (bending direction) \[m\].
+        /// Section height H (bending direction) [m].
         #[arg(long)]
         height: f64,
-        /// Section width W \[m\].
+        /// Section width W [m].
         #[arg(long)]
         width: f64,
-        /// Young's modulus E \[Pa\].
+        /// Young's modulus E [Pa].
         #[arg(long)]
         youngs_modulus: f64,
         /// Density ρ [kg/m³].
@@ -323,7 +326,7 @@ pub enum Command {
         /// Speed set-point factors, comma separated (default 1).
         #[arg(long, value_delimiter = ',')]
         speed_factors: Option<Vec<f64>>,
-        /// Start angles of the sequence after the start time \[deg\], comma separated (default 0).
+        /// Start angles of the sequence after the start time [deg], comma separated (default 0).
         #[arg(long, value_delimiter = ',')]
         start_angles_deg: Option<Vec<f64>>,
         /// Couplings: hydraulic, linear (comma separated; default hydraulic).

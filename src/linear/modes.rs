@@ -145,16 +145,16 @@ pub fn undamped_modes(asm: &Assembly, count: usize, opts: &ModeOptions) -> Resul
                     solve(omega, j + 1)?.pop().ok_or_else(|| ComputeError::failed("undamped modes", "no eigenpair"))?;
                 let next = p.value.sqrt();
                 pair = p;
-                let done = (next - omega).abs() <= opts.frequency_tolerance * next;
+                let change = (next - omega).abs() / next;
                 omega = next;
-                if done {
+                if change <= opts.frequency_tolerance {
                     break;
                 }
                 if iterations >= 100 {
                     return Err(ComputeError::NoConvergence {
                         context: format!("self-consistent frequency of undamped mode {}", j + 1),
                         iterations,
-                        reached: (next - omega).abs() / next,
+                        reached: change,
                         wanted: opts.frequency_tolerance,
                     });
                 }

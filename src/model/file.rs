@@ -1,7 +1,7 @@
 //! The model file as written by the user (TOML), before validation.
 //!
 //! Every table denies unknown keys. Keys are SI unless their name carries the unit (`_rpm`, `_deg`).
-//! See `data/README.md` for the full key reference with units.
+//! See the README's "Model file reference" for every key with its unit, default and an example.
 
 use serde::Deserialize;
 

@@ -2,7 +2,7 @@
 //!
 //! A drive train is a graph of named nodes (rotating inertias) joined by elements (shafts, distributed shafts,
 //! couplings) and gears. The reserved node name `ground` is a fixed (non-rotating) end. Every key is
-//! documented with its unit in `data/README.md`.
+//! documented with its unit, default and an example in the README's "Model file reference".
 
 pub mod file;
 mod validate;
