@@ -3,6 +3,7 @@
 pub mod coupling;
 pub mod full;
 pub mod html;
+pub mod layout;
 pub mod linear;
 pub mod plot;
 pub mod schematic;
