@@ -1,9 +1,20 @@
 //! SVG plots (plotters, SVG backend, bundled DejaVu Sans font so no system font library is needed).
+//!
+//! Shared look: tick labels by [`layout::format_tick`] (never "-0"), a light grid, every axis label with its
+//! unit, legends placed where they cover no data (inside the plot when a free spot exists, else beside it),
+//! series told apart by colour and, where they may coincide, by dash pattern and marker.
 
-use crate::linear::{Campbell, ForcedResponse, Modes, TransferFunction};
+use super::layout::{self, Rect, Segment};
+use super::table::num;
+use crate::linear::{Campbell, ForcedResponse, Modes, TransferFunction, UndampedMode};
 use crate::model::rad_s_to_rpm;
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::sync::Once;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
@@ -19,21 +30,42 @@ fn register_font() {
 /// Plot errors are rare (bad ranges): they are mapped to a message.
 pub type PlotResult = Result<String, String>;
 
-// no pure red: the blade-order lines are red
-const PALETTE: [RGBColor; 8] = [
+// no pure red: the blade-order lines are red. Ten hues that stay apart from each other.
+const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
-    RGBColor(44, 160, 44),
-    RGBColor(23, 60, 120),
-    RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
     RGBColor(23, 190, 207),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 45, 100),
+    RGBColor(127, 127, 127),
 ];
 
 fn color(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
+
+/// Dash patterns (dash, gap) in pixels; `None` is solid.
+const DASHES: [Option<(u32, u32)>; 7] =
+    [None, Some((12, 5)), Some((6, 4)), Some((3, 3)), Some((16, 4)), Some((9, 3)), Some((2, 5))];
+
+const CAPTION_FONT: u32 = 20;
+const DESC_FONT: u32 = 14;
+const TICK_FONT: u32 = 13;
+const LEGEND_FONT: u32 = 12;
+const LABEL_FONT: u32 = 12;
+/// Bold ticks asked for on a linear axis (plotters picks "nice" values, at most this many).
+const N_TICKS: usize = 10;
+/// Right margin: room for half of the last x tick label.
+const RIGHT_MARGIN: u32 = 30;
+const GRID: RGBColor = RGBColor(218, 218, 218);
+const AXIS: RGBColor = RGBColor(60, 60, 60);
+
+type Root<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("plot: {e:?}")
@@ -54,9 +86,340 @@ fn finite_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo, hi)
 }
 
+/// The spacing of the labelled ticks plotters draws on a linear axis over `lo..hi`.
+fn tick_step(lo: f64, hi: f64) -> f64 {
+    let kp = RangedCoordf64::from(lo..hi).key_points(N_TICKS);
+    if kp.len() >= 2 { (kp[1] - kp[0]).abs() } else { (hi - lo).abs() }
+}
+
+/// The shared formatter of a linear axis over `lo..hi`.
+fn linear_ticks(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let step = tick_step(lo, hi);
+    move |v: &f64| layout::format_tick(*v, step)
+}
+
+fn log_ticks(v: &f64) -> String {
+    layout::format_log_tick(*v)
+}
+
+fn text_size(text: &str, size: u32) -> (f64, f64) {
+    let font = ("sans-serif", size).into_font();
+    match font.box_size(text) {
+        Ok((w, h)) => (f64::from(w), f64::from(h.max(size))),
+        Err(_) => (0.6 * size as f64 * text.chars().count() as f64, size as f64),
+    }
+}
+
+/// Marker shapes, told apart also in black and white.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Marker {
+    Circle,
+    Square,
+    Triangle,
+    Diamond,
+    TriangleDown,
+    Cross,
+    Plus,
+    Star,
+}
+
+const MARKERS: [Marker; 8] = [
+    Marker::Circle,
+    Marker::Square,
+    Marker::Triangle,
+    Marker::Diamond,
+    Marker::TriangleDown,
+    Marker::Cross,
+    Marker::Plus,
+    Marker::Star,
+];
+
+/// How a line is drawn: colour, width, dash pattern, marker (shape, radius, filled) at its points.
+#[derive(Debug, Clone, Copy)]
+struct Pen {
+    color: RGBColor,
+    width: u32,
+    dash: Option<(u32, u32)>,
+    marker: Option<(Marker, i32, bool)>,
+}
+
+impl Pen {
+    fn solid(color: RGBColor, width: u32) -> Self {
+        Pen { color, width, dash: None, marker: None }
+    }
+}
+
+/// What a legend entry shows.
+#[derive(Debug, Clone, Copy)]
+enum Swatch {
+    Pen(Pen),
+    Patch(RGBColor),
+}
+
+#[derive(Default)]
+struct Legend {
+    entries: Vec<(String, Swatch)>,
+}
+
+const LEGEND_PAD: f64 = 7.0;
+const LEGEND_ROW: f64 = 18.0;
+const LEGEND_SAMPLE: f64 = 32.0;
+
+impl Legend {
+    fn push(&mut self, label: impl Into<String>, s: Swatch) {
+        self.entries.push((label.into(), s));
+    }
+
+    fn size(&self) -> (f64, f64) {
+        let w = self.entries.iter().map(|(l, _)| text_size(l, LEGEND_FONT).0).fold(0.0, f64::max);
+        (2.0 * LEGEND_PAD + LEGEND_SAMPLE + 8.0 + w, 2.0 * LEGEND_PAD + LEGEND_ROW * self.entries.len() as f64)
+    }
+
+    fn draw(&self, root: &Root<'_>, r: &Rect) -> Result<(), String> {
+        let (x0, y0, x1, y1) = (r.x0 as i32, r.y0 as i32, r.x1.ceil() as i32, r.y1.ceil() as i32);
+        root.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.mix(0.92).filled())).map_err(err)?;
+        root.draw(&Rectangle::new([(x0, y0), (x1, y1)], RGBColor(150, 150, 150).stroke_width(1))).map_err(err)?;
+        let font = TextStyle::from(("sans-serif", LEGEND_FONT).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+        for (i, (label, swatch)) in self.entries.iter().enumerate() {
+            let cy = (r.y0 + LEGEND_PAD + LEGEND_ROW * (i as f64 + 0.5)).round() as i32;
+            let sx0 = (r.x0 + LEGEND_PAD) as i32;
+            let sx1 = (r.x0 + LEGEND_PAD + LEGEND_SAMPLE) as i32;
+            match swatch {
+                Swatch::Patch(c) => {
+                    root.draw(&Rectangle::new([(sx0 + 4, cy - 5), (sx1 - 4, cy + 5)], c.filled())).map_err(err)?;
+                }
+                Swatch::Pen(p) => {
+                    draw_pixel_line(root, &[(sx0, cy), (sx1, cy)], p)?;
+                    if let Some((m, radius, filled)) = p.marker {
+                        draw_marker(root, ((sx0 + sx1) / 2, cy), m, radius.clamp(3, 5), p.color, filled)?;
+                    }
+                }
+            }
+            root.draw(&Text::new(label.clone(), (sx1 + 8, cy), font.clone())).map_err(err)?;
+        }
+        Ok(())
+    }
+}
+
+fn draw_pixel_line(root: &Root<'_>, pts: &[(i32, i32)], p: &Pen) -> Result<(), String> {
+    let style = p.color.stroke_width(p.width);
+    match p.dash {
+        None => root.draw(&PathElement::new(pts.to_vec(), style)).map_err(err),
+        Some((d, g)) => root.draw(&DashedPathElement::new(pts.iter().copied(), d, g, style)).map_err(err),
+    }
+}
+
+/// A marker of radius `r` centred on pixel `c`: filled, or an outline (so stacked markers stay visible).
+fn draw_marker(root: &Root<'_>, c: (i32, i32), m: Marker, r: i32, color: RGBColor, filled: bool) -> Result<(), String> {
+    let (x, y) = c;
+    let poly = |pts: &[(f64, f64)]| -> Vec<(i32, i32)> {
+        pts.iter().map(|&(dx, dy)| (x + (dx * r as f64).round() as i32, y + (dy * r as f64).round() as i32)).collect()
+    };
+    let outline = color.stroke_width(2);
+    let shape: Vec<(f64, f64)> = match m {
+        Marker::Circle => {
+            return if filled {
+                root.draw(&Circle::new(c, r, color.filled())).map_err(err)
+            } else {
+                root.draw(&Circle::new(c, r, outline)).map_err(err)
+            };
+        }
+        Marker::Cross | Marker::Plus | Marker::Star => {
+            let d = std::f64::consts::FRAC_1_SQRT_2;
+            let mut arms: Vec<[(f64, f64); 2]> = Vec::new();
+            if m != Marker::Plus {
+                arms.push([(-d, -d), (d, d)]);
+                arms.push([(-d, d), (d, -d)]);
+            }
+            if m != Marker::Cross {
+                arms.push([(-1.0, 0.0), (1.0, 0.0)]);
+                arms.push([(0.0, -1.0), (0.0, 1.0)]);
+            }
+            for a in arms {
+                root.draw(&PathElement::new(poly(&a), outline)).map_err(err)?;
+            }
+            return Ok(());
+        }
+        Marker::Square => vec![(-0.85, -0.85), (0.85, -0.85), (0.85, 0.85), (-0.85, 0.85)],
+        Marker::Triangle => vec![(0.0, -1.1), (0.95, 0.6), (-0.95, 0.6)],
+        Marker::TriangleDown => vec![(0.0, 1.1), (0.95, -0.6), (-0.95, -0.6)],
+        Marker::Diamond => vec![(0.0, -1.15), (1.0, 0.0), (0.0, 1.15), (-1.0, 0.0)],
+    };
+    let pts = poly(&shape);
+    if filled {
+        root.draw(&Polygon::new(pts, color.filled())).map_err(err)
+    } else {
+        let mut closed = pts.clone();
+        closed.push(pts[0]);
+        root.draw(&PathElement::new(closed, outline)).map_err(err)
+    }
+}
+
+/// What is drawn inside the plot area, in pixels, for placing the legend clear of it.
+#[derive(Default)]
+struct Frame {
+    plot: Option<Rect>,
+    segments: Vec<Segment>,
+    boxes: Vec<Rect>,
+}
+
+impl Frame {
+    fn set_plot<X, Y>(&mut self, chart: &Chart<'_, '_, X, Y>)
+    where
+        X: Ranged<ValueType = f64>,
+        Y: Ranged<ValueType = f64>,
+    {
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        self.plot = Some(Rect { x0: xr.start as f64, y0: yr.start as f64, x1: xr.end as f64, y1: yr.end as f64 });
+    }
+
+    fn polyline(&mut self, pix: &[(i32, i32)]) {
+        let f = |p: &(i32, i32)| (p.0 as f64, p.1 as f64);
+        if pix.len() == 1 {
+            self.segments.push((f(&pix[0]), f(&pix[0])));
+        }
+        self.segments.extend(pix.windows(2).map(|w| (f(&w[0]), f(&w[1]))));
+    }
+}
+
+fn to_pixels<X, Y>(chart: &Chart<'_, '_, X, Y>, pts: &[(f64, f64)]) -> Vec<(i32, i32)>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    pts.iter().map(|p| chart.backend_coord(p)).collect()
+}
+
+/// Draw a line (and its markers) in data coordinates and record it in `frame`.
+fn draw_pen<X, Y>(
+    root: &Root<'_>,
+    chart: &mut Chart<'_, '_, X, Y>,
+    frame: &mut Frame,
+    pts: &[(f64, f64)],
+    p: &Pen,
+    line: bool,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let style = p.color.stroke_width(p.width);
+    if line && pts.len() > 1 {
+        match p.dash {
+            None => chart.draw_series(LineSeries::new(pts.iter().copied(), style)).map_err(err)?,
+            Some((d, g)) => chart.draw_series(DashedLineSeries::new(pts.iter().copied(), d, g, style)).map_err(err)?,
+        };
+    }
+    let pix = to_pixels(chart, pts);
+    if let Some((m, r, filled)) = p.marker {
+        for &c in &pix {
+            draw_marker(root, c, m, r, p.color, filled)?;
+            frame.boxes.push(Rect::at((c.0 - r) as f64, (c.1 - r) as f64, 2.0 * r as f64, 2.0 * r as f64));
+        }
+    }
+    if line {
+        frame.polyline(&pix);
+    }
+    Ok(())
+}
+
+/// The mesh every plot shares: light grid, tick labels by the shared formatter, axis labels with units.
+fn mesh<X, Y>(
+    chart: &mut Chart<'_, '_, X, Y>,
+    x_desc: &str,
+    y_desc: &str,
+    x_fmt: &dyn Fn(&f64) -> String,
+    y_fmt: &dyn Fn(&f64) -> String,
+    x_labels: usize,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let mut m = chart.configure_mesh();
+    m.bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .axis_style(AXIS)
+        .x_labels(x_labels)
+        .y_labels(N_TICKS)
+        .label_style(("sans-serif", TICK_FONT).into_font().color(&RGBColor(40, 40, 40)))
+        .axis_desc_style(("sans-serif", DESC_FONT))
+        .x_label_formatter(x_fmt)
+        .y_label_formatter(y_fmt);
+    if !x_desc.is_empty() {
+        m.x_desc(x_desc);
+    }
+    if !y_desc.is_empty() {
+        m.y_desc(y_desc);
+    }
+    m.draw().map_err(err)
+}
+
+/// The chart builder every plot shares: caption, margins (`extra_right` more on the right).
+fn builder<'a, 'b>(
+    root: &'a Root<'b>,
+    title: &str,
+    extra_right: u32,
+    x_area: u32,
+    y_area: u32,
+) -> ChartBuilder<'a, 'b, SVGBackend<'b>> {
+    let mut b = ChartBuilder::on(root);
+    if !title.is_empty() {
+        b.caption(title, ("sans-serif", CAPTION_FONT));
+    }
+    b.margin(12).margin_right(RIGHT_MARGIN + extra_right).x_label_area_size(x_area).y_label_area_size(y_area);
+    b
+}
+
+/// Render a plot of `size`: `body` draws everything but the legend, given the extra room to keep free on the
+/// right. The legend goes to the first spot inside the plot that covers no data; when there is none the plot
+/// is drawn again with room for the legend on its right.
+fn render(size: (u32, u32), legend: &Legend, body: impl Fn(&Root<'_>, u32) -> Result<Frame, String>) -> PlotResult {
+    register_font();
+    let lsize = legend.size();
+    for outside in [false, true] {
+        let extra = if outside { lsize.0.ceil() as u32 + 14 } else { 0 };
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            root.fill(&WHITE).map_err(err)?;
+            let frame = body(&root, extra)?;
+            if !legend.entries.is_empty() {
+                let plot = frame.plot.unwrap_or(Rect { x0: 0.0, y0: 0.0, x1: size.0 as f64, y1: size.1 as f64 });
+                let spot = if outside {
+                    Some(Rect::at(plot.x1 + 14.0 + extra_labels(&frame, &plot), plot.y0, lsize.0, lsize.1))
+                } else {
+                    layout::legend_spot(&plot, lsize, &frame.segments, &frame.boxes, 8.0, 4.0)
+                };
+                match spot {
+                    Some(r) => legend.draw(&root, &r)?,
+                    None => continue,
+                }
+            }
+            root.present().map_err(err)?;
+        }
+        return Ok(svg);
+    }
+    Err("plot: no room for the legend".into())
+}
+
+/// Width taken right of the plot by boxes drawn there (the Campbell diagram's order labels).
+fn extra_labels(frame: &Frame, plot: &Rect) -> f64 {
+    frame.boxes.iter().filter(|b| b.x0 >= plot.x1).map(|b| b.x1 - plot.x1).fold(0.0, f64::max)
+}
+
+const BAND: RGBColor = RGBColor(255, 200, 200);
+const OPERATING: RGBColor = RGBColor(255, 150, 150);
+const ENGINE_ORDER: RGBColor = RGBColor(120, 120, 120);
+const BLADE_ORDER: RGBColor = RGBColor(200, 0, 0);
+/// Gap between the plot's right edge and an order label (room for the leader line).
+const LABEL_PAD: f64 = 12.0;
+
 /// Campbell diagram: damped frequencies against speed, order lines, crossings, the widened ±20 % range shaded.
 ///
-/// `band_rpm` is the widened range [0.8·n_min, 1.2·n_max], `operating_rpm` the operating range.
+/// `band_rpm` is the widened range [0.8·n_min, 1.2·n_max], `operating_rpm` the operating range. Each order line
+/// is labelled at its end right of the plot; labels of lines ending close together are moved apart (order
+/// kept) and joined to their line's end by a leader.
 pub fn campbell_svg(
     c: &Campbell,
     band_rpm: Option<[f64; 2]>,
@@ -64,250 +427,262 @@ pub fn campbell_svg(
     title: &str,
 ) -> PlotResult {
     register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let rpm: Vec<f64> = c.speeds.iter().map(|&s| rad_s_to_rpm(s)).collect();
-        let (x0, x1) = finite_range(rpm.iter().copied());
-        // up to the highest order line at the top speed, or at least above the first mode
-        let top = c.speeds.last().copied().unwrap_or(0.0);
-        let fmax_lines = c.orders.iter().map(|o| o.frequency_hz(top)).fold(0.0f64, f64::max);
-        let first_mode = c.frequency_hz.first().map_or(0.0, |f| finite_range(f.iter().copied()).1);
-        let ymax = 1.15 * fmax_lines.max(first_mode);
-        let ymax = if ymax > 0.0 { ymax } else { 1.0 };
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, 0.0..ymax)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .x_desc("speed [rpm]")
-            .y_desc("frequency [Hz]")
-            .draw()
-            .map_err(err)?;
-        if let Some([lo, hi]) = band_rpm {
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(lo, 0.0), (hi, ymax)],
-                    RGBColor(255, 200, 200).mix(0.45).filled(),
-                )))
-                .map_err(err)?
-                .label("operating range ±20 %")
-                .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], RGBColor(255, 200, 200).filled()));
+    let rpm: Vec<f64> = c.speeds.iter().map(|&s| rad_s_to_rpm(s)).collect();
+    let (x0, x1) = finite_range(rpm.iter().copied());
+    // up to the highest order line at the top speed, or at least above the first mode
+    let top = c.speeds.last().copied().unwrap_or(0.0);
+    let fmax_lines = c.orders.iter().map(|o| o.frequency_hz(top)).fold(0.0f64, f64::max);
+    let first_mode = c.frequency_hz.first().map_or(0.0, |f| finite_range(f.iter().copied()).1);
+    let ymax = 1.15 * fmax_lines.max(first_mode);
+    let ymax = if ymax > 0.0 { ymax } else { 1.0 };
+    let is_blade = |label: &str| label.starts_with("blade");
+    let order_pen = |label: &str| {
+        if is_blade(label) {
+            Pen { color: BLADE_ORDER, width: 2, dash: Some((7, 4)), marker: None }
+        } else {
+            Pen { color: ENGINE_ORDER, width: 1, dash: Some((6, 4)), marker: None }
         }
-        if let Some([lo, hi]) = operating_rpm {
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(lo, 0.0), (hi, ymax)],
-                    RGBColor(255, 150, 150).mix(0.35).filled(),
-                )))
-                .map_err(err)?
-                .label("operating range")
-                .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], RGBColor(255, 150, 150).filled()));
-        }
-        for o in &c.orders {
-            let pts: Vec<(f64, f64)> = c.speeds.iter().map(|&s| (rad_s_to_rpm(s), o.frequency_hz(s))).collect();
-            let style = if o.label.starts_with("blade") {
-                RGBColor(200, 0, 0).stroke_width(2)
-            } else {
-                RGBColor(120, 120, 120).stroke_width(1)
-            };
-            chart.draw_series(DashedLineSeries::new(pts.clone(), 6, 4, style)).map_err(err)?;
-            // label near the right end, inside the plot
-            let xlab = x0 + 0.9 * (x1 - x0);
-            if let Some(&(x, y)) = pts.iter().rev().find(|p| p.1 <= ymax * 0.97 && p.0 <= xlab) {
+    };
+    let label_sizes: Vec<(f64, f64)> = c.orders.iter().map(|o| text_size(&o.label, LABEL_FONT)).collect();
+    let label_room = (LABEL_PAD + label_sizes.iter().map(|s| s.0).fold(0.0, f64::max)).ceil() as u32;
+    let mode_pen = |j: usize| Pen::solid(color(j), 2);
+    let visible: Vec<bool> = c.frequency_hz.iter().map(|f| f.iter().any(|y| y.is_finite() && *y <= ymax)).collect();
+
+    let mut legend = Legend::default();
+    if band_rpm.is_some() {
+        legend.push("operating range ±20 %", Swatch::Patch(BAND));
+    }
+    if operating_rpm.is_some() {
+        legend.push("operating range", Swatch::Patch(OPERATING));
+    }
+    if c.orders.iter().any(|o| !is_blade(&o.label)) {
+        legend.push("engine orders", Swatch::Pen(order_pen("engine")));
+    }
+    if c.orders.iter().any(|o| is_blade(&o.label)) {
+        legend.push("blade orders", Swatch::Pen(order_pen("blade")));
+    }
+    for (j, _) in visible.iter().enumerate().filter(|v| *v.1) {
+        legend.push(format!("mode {}", j + 1), Swatch::Pen(mode_pen(j)));
+    }
+    if !c.crossings.is_empty() {
+        legend.push(
+            "crossing",
+            Swatch::Pen(Pen { color: BLACK, width: 0, dash: None, marker: Some((Marker::Circle, 4, true)) }),
+        );
+    }
+
+    render((900, 600), &legend, |root, extra| {
+        let mut frame = Frame::default();
+        let mut chart =
+            builder(root, title, label_room + extra, 45, 60).build_cartesian_2d(x0..x1, 0.0..ymax).map_err(err)?;
+        frame.set_plot(&chart);
+        mesh(&mut chart, "speed [rpm]", "frequency [Hz]", &linear_ticks(x0, x1), &linear_ticks(0.0, ymax), N_TICKS)?;
+        for (range, col) in [(band_rpm, BAND.mix(0.45)), (operating_rpm, OPERATING.mix(0.35))] {
+            if let Some([lo, hi]) = range {
                 chart
-                    .draw_series(std::iter::once(Text::new(
-                        o.label.clone(),
-                        (x, y),
-                        ("sans-serif", 12).into_font().color(&RGBColor(90, 90, 90)),
-                    )))
+                    .draw_series(std::iter::once(Rectangle::new([(lo, 0.0), (hi, ymax)], col.filled())))
                     .map_err(err)?;
             }
         }
-        for (j, f) in c.frequency_hz.iter().enumerate() {
+        // engine orders first, the (heavier) blade orders over them
+        let mut ends = Vec::new();
+        for pass_blade in [false, true] {
+            for (k, o) in c.orders.iter().enumerate().filter(|(_, o)| is_blade(&o.label) == pass_blade) {
+                let pts: Vec<(f64, f64)> = c.speeds.iter().map(|&s| (rad_s_to_rpm(s), o.frequency_hz(s))).collect();
+                draw_pen(root, &mut chart, &mut frame, &pts, &order_pen(&o.label), true)?;
+                if let Some(&end) = pts.last() {
+                    ends.push((k, chart.backend_coord(&end)));
+                }
+            }
+        }
+        for (j, f) in c.frequency_hz.iter().enumerate().filter(|(j, _)| visible[*j]) {
             let pts: Vec<(f64, f64)> =
                 rpm.iter().zip(f).filter(|(_, y)| y.is_finite()).map(|(x, y)| (*x, *y)).collect();
-            if pts.iter().all(|p| p.1 > ymax) {
-                continue;
+            for piece in layout::clip_above(&pts, ymax) {
+                draw_pen(root, &mut chart, &mut frame, &piece, &mode_pen(j), true)?;
             }
-            chart
-                .draw_series(LineSeries::new(pts, color(j).stroke_width(2)))
-                .map_err(err)?
-                .label(format!("mode {}", j + 1))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color(j).stroke_width(2)));
         }
-        chart
-            .draw_series(c.crossings.iter().map(|x| Circle::new((x.speed_rpm(), x.frequency_hz), 4, BLACK.filled())))
-            .map_err(err)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+        let crossing = Pen { color: BLACK, width: 0, dash: None, marker: Some((Marker::Circle, 4, true)) };
+        let xs: Vec<(f64, f64)> = c.crossings.iter().map(|x| (x.speed_rpm(), x.frequency_hz)).collect();
+        draw_pen(root, &mut chart, &mut frame, &xs, &crossing, false)?;
+        // order labels right of the plot, at their line's end, moved apart where they would overlap
+        let plot = frame.plot.unwrap_or(Rect { x0: 0.0, y0: 0.0, x1: 0.0, y1: 0.0 });
+        let end_px: Vec<(f64, f64)> = ends.iter().map(|(_, p)| (p.0 as f64, p.1 as f64)).collect();
+        let sizes: Vec<(f64, f64)> = ends.iter().map(|(k, _)| label_sizes[*k]).collect();
+        let boxes = layout::place_end_labels(&end_px, &sizes, plot.x1, LABEL_PAD, 1.0, plot.y0 - 8.0, plot.y1 + 6.0);
+        let font = TextStyle::from(("sans-serif", LABEL_FONT).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+        for ((k, end), b) in ends.iter().zip(&boxes) {
+            let o = &c.orders[*k];
+            let pen = order_pen(&o.label);
+            let cy = (0.5 * (b.y0 + b.y1)).round() as i32;
+            let leader = [(end.0 + 1, end.1), (end.0 + 4, end.1), (b.x0 as i32 - 2, cy)];
+            root.draw(&PathElement::new(leader.to_vec(), pen.color.stroke_width(1))).map_err(err)?;
+            let text_color = if is_blade(&o.label) { RGBColor(170, 0, 0) } else { RGBColor(70, 70, 70) };
+            root.draw(&Text::new(o.label.clone(), (b.x0 as i32, cy), font.clone().color(&text_color))).map_err(err)?;
+            frame.boxes.push(*b);
+        }
+        Ok(frame)
+    })
 }
 
-/// Undamped mode shapes over the nodes (at most `max_modes` flexible modes).
+/// Undamped mode shapes over the nodes: the rigid-body modes and at most `max_modes` flexible modes, numbered
+/// as in the mode tables. Modes whose shapes coincide stay distinguishable: each has its own colour, dash
+/// pattern and marker; the first are drawn widest with the largest markers, later ones thinner on top.
 pub fn mode_shapes_svg(modes: &Modes, node_names: &[String], max_modes: usize, title: &str) -> PlotResult {
-    register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let n = node_names.len();
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(55)
+    let n = node_names.len();
+    let mut shown: Vec<(usize, &UndampedMode)> = Vec::new();
+    let mut flexible = 0;
+    for (i, m) in modes.undamped.iter().enumerate() {
+        if m.rigid {
+            shown.push((i, m));
+        } else if flexible < max_modes {
+            shown.push((i, m));
+            flexible += 1;
+        }
+    }
+    // the flexible modes: own colour, dash pattern and marker each; widths 3 → 1 and marker radii 10 → 3 from
+    // the first drawn to the last (on top), so coinciding markers nest and coinciding lines show through each
+    // other's gaps. Rigid-body modes: a thin grey dashed line without markers.
+    let count = shown.iter().filter(|(_, m)| !m.rigid).count();
+    let pens: Vec<Pen> = {
+        let mut f = 0usize;
+        shown
+            .iter()
+            .map(|(_, m)| {
+                if m.rigid {
+                    return Pen { color: RGBColor(110, 110, 110), width: 1, dash: Some((8, 4)), marker: None };
+                }
+                let t = if count <= 1 { 0.5 } else { f as f64 / (count - 1) as f64 };
+                let p = Pen {
+                    color: color(f),
+                    width: (3.0 - 2.0 * t).round() as u32,
+                    dash: DASHES[f % DASHES.len()],
+                    marker: Some((MARKERS[f % MARKERS.len()], (10.0 - 7.0 * t).round() as i32, false)),
+                };
+                f += 1;
+                p
+            })
+            .collect()
+    };
+    let mut legend = Legend::default();
+    for (k, (i, m)) in shown.iter().enumerate() {
+        let f = m.frequency_hz();
+        let text = if m.rigid {
+            format!("mode {}: {} Hz (rigid body)", i + 1, num(f.abs().max(0.0), 4))
+        } else {
+            format!("mode {}: {} Hz", i + 1, num(f, 4))
+        };
+        legend.push(text, Swatch::Pen(pens[k]));
+    }
+    let names = node_names.to_vec();
+    let x_fmt = move |x: &f64| {
+        let i = x.round();
+        if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
+            names[i as usize].clone()
+        } else {
+            String::new()
+        }
+    };
+    let y_fmt = linear_ticks(-1.15, 1.15);
+    render((900, 520), &legend, |root, extra| {
+        let mut frame = Frame::default();
+        let mut chart = builder(root, title, extra, 45, 60)
             .build_cartesian_2d(-0.3f64..(n as f64 - 0.7).max(0.7), -1.15f64..1.15)
             .map_err(err)?;
-        let names = node_names.to_vec();
-        chart
-            .configure_mesh()
-            .x_labels(n.max(2))
-            .x_label_formatter(&move |x| {
-                let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
-                    names[i as usize].clone()
-                } else {
-                    String::new()
-                }
-            })
-            .x_desc("node")
-            .y_desc("angle (largest = 1) [-]")
-            .draw()
-            .map_err(err)?;
-        for (j, m) in modes.undamped.iter().filter(|m| !m.rigid).take(max_modes).enumerate() {
-            let pts: Vec<(f64, f64)> = m.shape.iter().enumerate().map(|(i, &a)| (i as f64, a)).collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), color(j).stroke_width(2)))
-                .map_err(err)?
-                .label(format!("{:.3} Hz", m.frequency_hz()))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color(j).stroke_width(2)));
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color(j).filled()))).map_err(err)?;
+        frame.set_plot(&chart);
+        mesh(&mut chart, "node (along the drive train)", "relative angle (largest = 1) [-]", &x_fmt, &y_fmt, n.max(2))?;
+        for (k, (_, m)) in shown.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = m.shape.iter().take(n).enumerate().map(|(i, &a)| (i as f64, a)).collect();
+            draw_pen(root, &mut chart, &mut frame, &pts, &pens[k], true)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+        Ok(frame)
+    })
 }
 
 /// Transfer-function magnitude (log scale) and phase against frequency.
 pub fn transfer_svg(tf: &TransferFunction, log_x: bool, title: &str, unit: &str) -> PlotResult {
-    register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 640)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+    let mag: Vec<f64> = tf.magnitude();
+    let (f0, f1) = finite_range(tf.frequency_hz.iter().copied());
+    let (m0, m1) = finite_range(mag.iter().copied().filter(|v| *v > 0.0));
+    let (m0, m1) = (m0.max(m1 * 1e-14) * 0.8, m1 * 1.25);
+    let mag_pts: Vec<(f64, f64)> =
+        tf.frequency_hz.iter().zip(&mag).filter(|(_, m)| **m > 0.0).map(|(f, m)| (*f, *m)).collect();
+    let phase_pts: Vec<(f64, f64)> = tf.frequency_hz.iter().zip(tf.phase_deg()).map(|(f, p)| (*f, p)).collect();
+    let mag_desc = format!("|H| [{unit}]");
+    let phase_fmt = |v: &f64| layout::format_tick(*v, 50.0);
+    let lin_x = linear_ticks(f0, f1);
+    render((900, 640), &Legend::default(), |root, _| {
         let (upper, lower) = root.split_vertically(420);
-        let mag: Vec<f64> = tf.magnitude();
-        let (f0, f1) = finite_range(tf.frequency_hz.iter().copied());
-        let (m0, m1) = finite_range(mag.iter().copied().filter(|v| *v > 0.0));
-        let (m0, m1) = (m0.max(m1 * 1e-14) * 0.8, m1 * 1.25);
-        macro_rules! draw_mag {
-            ($xr:expr) => {{
-                let mut chart = ChartBuilder::on(&upper)
-                    .caption(title, ("sans-serif", 20))
-                    .margin(12)
-                    .x_label_area_size(35)
-                    .y_label_area_size(75)
-                    .build_cartesian_2d($xr, (m0..m1).log_scale())
-                    .map_err(err)?;
-                chart.configure_mesh().y_desc(format!("|H| [{unit}]")).draw().map_err(err)?;
+        macro_rules! draw_both {
+            ($xr:expr, $xf:expr) => {{
+                let mut frame = Frame::default();
+                let mut chart =
+                    builder(&upper, title, 0, 35, 80).build_cartesian_2d($xr, (m0..m1).log_scale()).map_err(err)?;
+                mesh(&mut chart, "", &mag_desc, $xf, &log_ticks, N_TICKS)?;
+                draw_pen(root, &mut chart, &mut frame, &mag_pts, &Pen::solid(color(0), 2), true)?;
+                let mut chart =
+                    builder(&lower, "", 0, 45, 80).build_cartesian_2d($xr, -180.0f64..180.0).map_err(err)?;
                 chart
-                    .draw_series(LineSeries::new(
-                        tf.frequency_hz.iter().zip(&mag).filter(|(_, m)| **m > 0.0).map(|(f, m)| (*f, *m)),
-                        color(0).stroke_width(2),
-                    ))
+                    .configure_mesh()
+                    .bold_line_style(GRID)
+                    .light_line_style(TRANSPARENT)
+                    .axis_style(AXIS)
+                    .x_labels(N_TICKS)
+                    .y_labels(9)
+                    .label_style(("sans-serif", TICK_FONT).into_font().color(&RGBColor(40, 40, 40)))
+                    .axis_desc_style(("sans-serif", DESC_FONT))
+                    .x_label_formatter($xf)
+                    .y_label_formatter(&phase_fmt)
+                    .x_desc("frequency [Hz]")
+                    .y_desc("phase [deg]")
+                    .draw()
                     .map_err(err)?;
+                draw_pen(root, &mut chart, &mut frame, &phase_pts, &Pen::solid(color(1), 1), true)?;
+                Ok(frame)
             }};
         }
-        macro_rules! draw_phase {
-            ($xr:expr) => {{
-                let mut chart = ChartBuilder::on(&lower)
-                    .margin(12)
-                    .x_label_area_size(40)
-                    .y_label_area_size(75)
-                    .build_cartesian_2d($xr, -180.0f64..180.0)
-                    .map_err(err)?;
-                chart.configure_mesh().x_desc("frequency [Hz]").y_desc("phase [deg]").draw().map_err(err)?;
-                chart
-                    .draw_series(LineSeries::new(
-                        tf.frequency_hz.iter().zip(tf.phase_deg()).map(|(f, p)| (*f, p)),
-                        color(1).stroke_width(1),
-                    ))
-                    .map_err(err)?;
-            }};
-        }
-        if log_x && f0 > 0.0 {
-            draw_mag!((f0..f1).log_scale());
-            draw_phase!((f0..f1).log_scale());
-        } else {
-            draw_mag!(f0..f1);
-            draw_phase!(f0..f1);
-        }
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+        if log_x && f0 > 0.0 { draw_both!((f0..f1).log_scale(), &log_ticks) } else { draw_both!(f0..f1, &lin_x) }
+    })
 }
 
-/// Vibratory torque (sum of harmonic amplitudes) of every element against speed.
+/// Vibratory torque (sum of harmonic amplitudes) of every element against speed. Elements carrying almost the
+/// same torque (a light inertia between them) stay distinguishable by dash pattern and width.
 pub fn forced_svg(fr: &ForcedResponse, title: &str) -> PlotResult {
-    register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let rpm: Vec<f64> = fr.speeds.iter().map(|&s| rad_s_to_rpm(s)).collect();
-        let (x0, x1) = finite_range(rpm.iter().copied());
-        let totals: Vec<Vec<f64>> = (0..fr.names.len()).map(|i| fr.total(i)).collect();
-        let ymax = totals.iter().flatten().copied().filter(|v| v.is_finite()).fold(0.0f64, f64::max) * 1.1 / 1e3;
-        let ymax = if ymax > 0.0 { ymax } else { 1.0 };
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(65)
-            .build_cartesian_2d(x0..x1, 0.0..ymax)
-            .map_err(err)?;
-        chart.configure_mesh().x_desc("speed [rpm]").y_desc("vibratory torque [kN·m]").draw().map_err(err)?;
-        for (i, t) in totals.iter().enumerate() {
-            chart
-                .draw_series(LineSeries::new(rpm.iter().zip(t).map(|(x, y)| (*x, y / 1e3)), color(i).stroke_width(2)))
-                .map_err(err)?
-                .label(fr.names[i].clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color(i).stroke_width(2)));
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
+    let rpm: Vec<f64> = fr.speeds.iter().map(|&s| rad_s_to_rpm(s)).collect();
+    let (x0, x1) = finite_range(rpm.iter().copied());
+    let totals: Vec<Vec<f64>> = (0..fr.names.len()).map(|i| fr.total(i)).collect();
+    let ymax = totals.iter().flatten().copied().filter(|v| v.is_finite()).fold(0.0f64, f64::max) * 1.1 / 1e3;
+    let ymax = if ymax > 0.0 { ymax } else { 1.0 };
+    let count = fr.names.len();
+    let pen = |i: usize| Pen {
+        color: color(i),
+        width: if count > 1 && i + 1 < count { 3 } else { 2 },
+        dash: DASHES[i % DASHES.len()],
+        marker: None,
+    };
+    let mut legend = Legend::default();
+    for (i, name) in fr.names.iter().enumerate() {
+        legend.push(name.clone(), Swatch::Pen(pen(i)));
     }
-    Ok(svg)
+    render((900, 560), &legend, |root, extra| {
+        let mut frame = Frame::default();
+        let mut chart = builder(root, title, extra, 45, 65).build_cartesian_2d(x0..x1, 0.0..ymax).map_err(err)?;
+        frame.set_plot(&chart);
+        mesh(
+            &mut chart,
+            "speed [rpm]",
+            "vibratory torque [kN·m]",
+            &linear_ticks(x0, x1),
+            &linear_ticks(0.0, ymax),
+            N_TICKS,
+        )?;
+        for (i, t) in totals.iter().enumerate() {
+            let pts: Vec<(f64, f64)> =
+                rpm.iter().zip(t).filter(|(_, y)| y.is_finite()).map(|(x, y)| (*x, y / 1e3)).collect();
+            draw_pen(root, &mut chart, &mut frame, &pts, &pen(i), true)?;
+        }
+        Ok(frame)
+    })
 }
 
 /// How a series is drawn.
@@ -341,76 +716,92 @@ impl Series {
     }
 }
 
-/// A generic XY chart with a legend.
+/// A generic XY chart with a legend. Series get distinct colours (and dash patterns or marker shapes once the
+/// colours repeat); dashed series are drawn over solid ones and markers over lines, so a series that coincides
+/// with another stays visible.
 pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series], log_x: bool) -> PlotResult {
-    register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let (x0, x1) = finite_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
-        let (y0, y1) = finite_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
-        let pad = 0.05 * (y1 - y0);
-        let (y0, y1) = (y0 - pad, y1 + pad);
+    let (x0, x1) = finite_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let (y0, y1) = finite_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let pad = 0.05 * (y1 - y0);
+    let (y0, y1) = (y0 - pad, y1 + pad);
+    // markers at the ends of the x range would be cut in half: a little room on both sides
+    let marked = series.iter().any(|s| matches!(s.style, Style::Markers | Style::LineMarkers));
+    let log = log_x && x0 > 0.0;
+    let (x0, x1) = match (marked, log) {
+        (false, _) => (x0, x1),
+        (true, false) => (x0 - 0.02 * (x1 - x0), x1 + 0.02 * (x1 - x0)),
+        (true, true) => (x0 / (x1 / x0).powf(0.02), x1 * (x1 / x0).powf(0.02)),
+    };
+    let pen = |i: usize, style: Style| {
+        let c = color(i);
+        let round = i / PALETTE.len();
+        match style {
+            Style::Line => Pen { color: c, width: 2, dash: DASHES[round % DASHES.len()], marker: None },
+            Style::Dashed => Pen { color: c, width: 2, dash: DASHES[1 + round % (DASHES.len() - 1)], marker: None },
+            Style::Markers => {
+                Pen { color: c, width: 0, dash: None, marker: Some((MARKERS[round % MARKERS.len()], 4, true)) }
+            }
+            Style::LineMarkers => Pen {
+                color: c,
+                width: 2,
+                dash: DASHES[round % DASHES.len()],
+                marker: Some((MARKERS[round % MARKERS.len()], 3, true)),
+            },
+        }
+    };
+    // solid lines first, dashed over them, markers last
+    let rank = |s: Style| match s {
+        Style::Line | Style::LineMarkers => 0,
+        Style::Dashed => 1,
+        Style::Markers => 2,
+    };
+    let mut order: Vec<usize> = (0..series.len()).collect();
+    order.sort_by_key(|&i| rank(series[i].style));
+    // solid lines that (nearly) coincide with one drawn before them would hide it: the first of such a group
+    // is drawn wider, each later one with its own dash pattern over it, so all stay visible
+    let mut pens: Vec<Pen> = series.iter().enumerate().map(|(i, s)| pen(i, s.style)).collect();
+    let solid: Vec<usize> = order.iter().copied().filter(|&i| rank(series[i].style) == 0).collect();
+    let tol = 1.5 * (y1 - y0) / 450.0;
+    for (a, &i) in solid.iter().enumerate() {
+        let under = solid[..a]
+            .iter()
+            .filter(|&&j| layout::coincide(&series[j].points, &series[i].points, tol, 0.8, 400))
+            .count();
+        if under > 0 {
+            pens[i].dash = DASHES[1 + (under - 1) % (DASHES.len() - 1)];
+        } else if solid[a + 1..].iter().any(|&j| layout::coincide(&series[i].points, &series[j].points, tol, 0.8, 400))
+        {
+            pens[i].width = 3;
+        }
+    }
+    let mut legend = Legend::default();
+    for (s, p) in series.iter().zip(&pens) {
+        legend.push(s.label.clone(), Swatch::Pen(*p));
+    }
+    let y_fmt = linear_ticks(y0, y1);
+    let x_lin = linear_ticks(x0, x1);
+    render((900, 560), &legend, |root, extra| {
+        let mut frame = Frame::default();
         macro_rules! draw {
-            ($xr:expr) => {{
-                let mut chart = ChartBuilder::on(&root)
-                    .caption(title, ("sans-serif", 20))
-                    .margin(12)
-                    .x_label_area_size(45)
-                    .y_label_area_size(75)
-                    .build_cartesian_2d($xr, y0..y1)
-                    .map_err(err)?;
-                chart.configure_mesh().light_line_style(WHITE).x_desc(x_label).y_desc(y_label).draw().map_err(err)?;
-                for (i, s) in series.iter().enumerate() {
-                    let col = color(i);
+            ($xr:expr, $xf:expr) => {{
+                let mut chart = builder(root, title, extra, 45, 75).build_cartesian_2d($xr, y0..y1).map_err(err)?;
+                frame.set_plot(&chart);
+                mesh(&mut chart, x_label, y_label, $xf, &y_fmt, N_TICKS)?;
+                for &i in &order {
+                    let s = &series[i];
                     let pts: Vec<(f64, f64)> =
                         s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
-                    match s.style {
-                        Style::Line | Style::LineMarkers => {
-                            chart
-                                .draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
-                                .map_err(err)?
-                                .label(s.label.clone())
-                                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
-                            if s.style == Style::LineMarkers {
-                                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, col.filled()))).map_err(err)?;
-                            }
-                        }
-                        Style::Dashed => {
-                            chart
-                                .draw_series(DashedLineSeries::new(pts.clone(), 6, 4, col.stroke_width(2)))
-                                .map_err(err)?
-                                .label(s.label.clone())
-                                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(1)));
-                        }
-                        Style::Markers => {
-                            chart
-                                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, col.filled())))
-                                .map_err(err)?
-                                .label(s.label.clone())
-                                .legend(move |(x, y)| Circle::new((x + 9, y), 4, col.filled()));
-                        }
-                    }
+                    draw_pen(root, &mut chart, &mut frame, &pts, &pens[i], s.style != Style::Markers)?;
                 }
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperLeft)
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .label_font(("sans-serif", 12))
-                    .draw()
-                    .map_err(err)?;
             }};
         }
-        if log_x && x0 > 0.0 {
-            draw!((x0..x1).log_scale());
+        if log {
+            draw!((x0..x1).log_scale(), &log_ticks);
         } else {
-            draw!(x0..x1);
+            draw!(x0..x1, &x_lin);
         }
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+        Ok(frame)
+    })
 }
 
 /// Stack SVG documents vertically into one (nested `<svg>` elements; each keeps its own size).
