@@ -26,7 +26,7 @@ pub fn coupling_section(model: &Model) -> Result<Option<(Section, Value)>, Error
     let omegas = rig::studies::catalogue_frequencies(c, 10);
     let pts = rig::sweep(c, &omegas, &opts)?;
     let (k_svg, d_svg) = rc::rig_plots(&pts, &c.name).map_err(out_err)?;
-    let loops = rc::loops_plot(&pts, &format!("{}: hysteresis loops", c.name)).map_err(out_err)?;
+    let loops = rc::loops_plot(&pts, &c.name).map_err(out_err)?;
     let section = Section {
         title: format!("Coupling `{}`: dynamic stiffness and damping", model.elements[*i].name),
         text: vec![
