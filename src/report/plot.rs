@@ -456,7 +456,8 @@ pub fn campbell_svg(
         legend.push("operating range", Swatch::Patch(OPERATING));
     }
     if c.orders.iter().any(|o| !is_blade(&o.label)) {
-        legend.push("engine orders", Swatch::Pen(order_pen("engine")));
+        let engine_only = c.orders.iter().filter(|o| !is_blade(&o.label)).all(|o| o.label.starts_with("engine"));
+        legend.push(if engine_only { "engine orders" } else { "order lines" }, Swatch::Pen(order_pen("engine")));
     }
     if c.orders.iter().any(|o| is_blade(&o.label)) {
         legend.push("blade orders", Swatch::Pen(order_pen("blade")));
@@ -568,7 +569,7 @@ pub fn mode_shapes_svg(modes: &Modes, node_names: &[String], max_modes: usize, t
     for (k, (i, m)) in shown.iter().enumerate() {
         let f = m.frequency_hz();
         let text = if m.rigid {
-            format!("mode {}: {} Hz (rigid body)", i + 1, num(f.abs().max(0.0), 4))
+            format!("mode {}: 0 Hz (rigid body)", i + 1)
         } else {
             format!("mode {}: {} Hz", i + 1, num(f, 4))
         };
@@ -609,7 +610,7 @@ pub fn transfer_svg(tf: &TransferFunction, log_x: bool, title: &str, unit: &str)
         tf.frequency_hz.iter().zip(&mag).filter(|(_, m)| **m > 0.0).map(|(f, m)| (*f, *m)).collect();
     let phase_pts: Vec<(f64, f64)> = tf.frequency_hz.iter().zip(tf.phase_deg()).map(|(f, p)| (*f, p)).collect();
     let mag_desc = format!("|H| [{unit}]");
-    let phase_fmt = |v: &f64| layout::format_tick(*v, 50.0);
+    let phase_fmt = linear_ticks(-180.0, 180.0);
     let lin_x = linear_ticks(f0, f1);
     render((900, 640), &Legend::default(), |root, _| {
         let (upper, lower) = root.split_vertically(420);
@@ -622,22 +623,8 @@ pub fn transfer_svg(tf: &TransferFunction, log_x: bool, title: &str, unit: &str)
                 draw_pen(root, &mut chart, &mut frame, &mag_pts, &Pen::solid(color(0), 2), true)?;
                 let mut chart =
                     builder(&lower, "", 0, 45, 80).build_cartesian_2d($xr, -180.0f64..180.0).map_err(err)?;
-                chart
-                    .configure_mesh()
-                    .bold_line_style(GRID)
-                    .light_line_style(TRANSPARENT)
-                    .axis_style(AXIS)
-                    .x_labels(N_TICKS)
-                    .y_labels(9)
-                    .label_style(("sans-serif", TICK_FONT).into_font().color(&RGBColor(40, 40, 40)))
-                    .axis_desc_style(("sans-serif", DESC_FONT))
-                    .x_label_formatter($xf)
-                    .y_label_formatter(&phase_fmt)
-                    .x_desc("frequency [Hz]")
-                    .y_desc("phase [deg]")
-                    .draw()
-                    .map_err(err)?;
-                draw_pen(root, &mut chart, &mut frame, &phase_pts, &Pen::solid(color(1), 1), true)?;
+                mesh(&mut chart, "frequency [Hz]", "phase [deg]", $xf, &phase_fmt, N_TICKS)?;
+                draw_pen(root, &mut chart, &mut frame, &phase_pts, &Pen::solid(color(1), 2), true)?;
                 Ok(frame)
             }};
         }
@@ -757,20 +744,20 @@ pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series], 
     };
     let mut order: Vec<usize> = (0..series.len()).collect();
     order.sort_by_key(|&i| rank(series[i].style));
-    // solid lines that (nearly) coincide with one drawn before them would hide it: the first of such a group
-    // is drawn wider, each later one with its own dash pattern over it, so all stay visible
+    // lines that (nearly) coincide hide each other: a solid line drawn over another gets its own dash pattern,
+    // and a solid line with another over it is drawn wider, so that all stay visible
     let mut pens: Vec<Pen> = series.iter().enumerate().map(|(i, s)| pen(i, s.style)).collect();
-    let solid: Vec<usize> = order.iter().copied().filter(|&i| rank(series[i].style) == 0).collect();
+    let lines: Vec<usize> = order.iter().copied().filter(|&i| series[i].style != Style::Markers).collect();
     let tol = 1.5 * (y1 - y0) / 450.0;
-    for (a, &i) in solid.iter().enumerate() {
-        let under = solid[..a]
-            .iter()
-            .filter(|&&j| layout::coincide(&series[j].points, &series[i].points, tol, 0.8, 400))
-            .count();
+    let same = |a: usize, b: usize| layout::coincide(&series[a].points, &series[b].points, tol, 0.8, 400);
+    for (a, &i) in lines.iter().enumerate() {
+        if rank(series[i].style) != 0 {
+            continue;
+        }
+        let under = lines[..a].iter().filter(|&&j| same(j, i)).count();
         if under > 0 {
             pens[i].dash = DASHES[1 + (under - 1) % (DASHES.len() - 1)];
-        } else if solid[a + 1..].iter().any(|&j| layout::coincide(&series[i].points, &series[j].points, tol, 0.8, 400))
-        {
+        } else if lines[a + 1..].iter().any(|&j| same(i, j)) {
             pens[i].width = 3;
         }
     }
@@ -826,4 +813,137 @@ pub fn stack(svgs: &[String]) -> String {
     format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{y}\" viewBox=\"0 0 {width} {y}\">\n{body}</svg>\n"
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::{Crossing, OrderLine};
+    use std::f64::consts::PI;
+
+    /// (x, y, text) of every `<text>` element of an SVG written by plotters.
+    fn texts(svg: &str) -> Vec<(f64, f64, String)> {
+        svg.split("<text ")
+            .skip(1)
+            .filter_map(|t| {
+                let (attrs, rest) = t.split_once('>')?;
+                let content = rest.split("</text>").next()?.trim().to_string();
+                let attr = |k: &str| -> Option<f64> {
+                    attrs.split(&format!(" {k}=\"")).nth(1)?.split('"').next()?.parse().ok()
+                };
+                let x = attrs.strip_prefix("x=\"").and_then(|r| r.split('"').next()).and_then(|v| v.parse().ok())?;
+                Some((x, attr("y")?, content))
+            })
+            .collect()
+    }
+
+    fn is_negative_zero(s: &str) -> bool {
+        let mantissa = s.split(['e', 'E']).next().unwrap_or("");
+        mantissa.starts_with('-') && mantissa.len() > 1 && mantissa.chars().all(|c| matches!(c, '-' | '0' | '.'))
+    }
+
+    fn campbell_with_converging_orders() -> Campbell {
+        let speeds: Vec<f64> = (0..=40).map(|k| k as f64 * 0.5).collect();
+        let mut orders: Vec<OrderLine> = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0]
+            .iter()
+            .map(|&o| OrderLine { order: o, ratio: 1.0, label: format!("engine {o}") })
+            .collect();
+        for o in [4.0, 8.0] {
+            orders.push(OrderLine { order: o, ratio: 1.0, label: format!("blade {o}") });
+        }
+        let f1 = vec![3.1; speeds.len()];
+        let f2: Vec<f64> = speeds.iter().map(|s| 9.0 + 0.5 * s).collect();
+        let crossings = vec![Crossing {
+            mode: 1,
+            order: 4.0,
+            label: "blade 4".into(),
+            speed: 3.1 * 2.0 * PI / 4.0,
+            frequency_hz: 3.1,
+        }];
+        Campbell {
+            speeds: speeds.clone(),
+            frequency_hz: vec![f1, f2, vec![1e3; speeds.len()]],
+            damping_ratio: vec![vec![0.05; speeds.len()]; 3],
+            orders,
+            crossings,
+            crossing_tolerance: 1e-9,
+        }
+    }
+
+    /// Converging order lines (half orders, an engine order equal to a blade order): the end labels are all
+    /// drawn, right of the plot, inside the image, and no two of them overlap.
+    #[test]
+    fn report_campbell_order_labels_do_not_overlap() {
+        let c = campbell_with_converging_orders();
+        let svg = campbell_svg(&c, Some([40.0, 200.0]), Some([50.0, 160.0]), "test").unwrap();
+        let labels: Vec<(f64, f64, String)> = texts(&svg)
+            .into_iter()
+            .filter(|t| (t.2.starts_with("engine ") || t.2.starts_with("blade ")) && !t.2.ends_with("orders"))
+            .collect();
+        assert_eq!(labels.len(), c.orders.len(), "{labels:?}");
+        let boxes: Vec<Rect> = labels
+            .iter()
+            .map(|(x, y, t)| {
+                let (w, h) = text_size(t, LABEL_FONT);
+                Rect::at(*x, y - 0.5 * h, w, h)
+            })
+            .collect();
+        for (i, b) in boxes.iter().enumerate() {
+            assert!(b.x1 <= 900.0 && b.y0 >= 0.0 && b.y1 <= 600.0, "label {} outside the image: {b:?}", labels[i].2);
+            for (j, o) in boxes[..i].iter().enumerate() {
+                assert!(!b.overlaps(o), "labels {} and {} overlap: {b:?} {o:?}", labels[i].2, labels[j].2);
+            }
+        }
+        // a mode far above the order lines is clipped, not drawn over the caption
+        assert!(!svg.contains("mode 3"));
+        for (_, _, t) in texts(&svg) {
+            assert!(!is_negative_zero(&t), "tick label {t}");
+        }
+    }
+
+    /// Mode shapes that coincide (and a shape value of −1e-17) stay distinguishable: each mode has its own
+    /// colour and legend entry with its frequency; no tick label reads "-0".
+    #[test]
+    fn report_mode_shapes_each_mode_distinct() {
+        let mode = |omega: f64, rigid: bool, shape: Vec<f64>| UndampedMode {
+            omega,
+            rigid,
+            shape,
+            vector: vec![],
+            residual: 0.0,
+            iterations: 0,
+        };
+        let modes = Modes {
+            speed: 0.0,
+            undamped: vec![
+                mode(0.0, true, vec![1.0, 1.0, 1.0]),
+                mode(30.0, false, vec![1.0, 0.2, -0.6]),
+                mode(250.0, false, vec![-1e-17, 1.0, 0.02]),
+                mode(600.0, false, vec![-1e-17, 1.0, 0.02]),
+                mode(1200.0, false, vec![0.0, 1.0, 0.02]),
+            ],
+            damped: vec![],
+            real_eigenvalues: vec![],
+            residual_tolerance: 1e-9,
+        };
+        let names: Vec<String> = ["engine", "flange", "propeller"].iter().map(|s| s.to_string()).collect();
+        let svg = mode_shapes_svg(&modes, &names, 6, "test").unwrap();
+        let t = texts(&svg);
+        for (i, m) in modes.undamped.iter().enumerate() {
+            let want = if m.rigid {
+                format!("mode {}: 0 Hz", i + 1)
+            } else {
+                format!("mode {}: {} Hz", i + 1, num(m.frequency_hz(), 4))
+            };
+            assert!(t.iter().any(|x| x.2.starts_with(&want)), "legend entry {want}");
+        }
+        for k in 0..4 {
+            let c = color(k);
+            assert!(svg.contains(&format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)), "colour of flexible mode {k}");
+        }
+        for (_, _, s) in &t {
+            assert!(!is_negative_zero(s), "tick label {s}");
+        }
+        assert!(t.iter().any(|x| x.2 == "0"), "zero tick printed as 0");
+    }
 }
