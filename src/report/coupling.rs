@@ -275,6 +275,19 @@ pub fn static_study_outputs(s: &StaticStudy, title: &str) -> Result<(Table, Stri
     Ok((t, svg))
 }
 
+/// Legend text of one value of a study parameter named "name symbol [unit]": "symbol = value unit"
+/// ("β = 1.57e9 Pa", "C_d = 0.6"); the first word when the name has no symbol.
+fn parameter_value(parameter: &str, v: f64) -> String {
+    let (name, unit) = match parameter.split_once('[') {
+        Some((n, u)) => (n.trim(), u.trim_end_matches(']').trim()),
+        None => (parameter.trim(), ""),
+    };
+    let words: Vec<&str> = name.split_whitespace().collect();
+    let symbol = if words.len() > 1 { words[words.len() - 1] } else { words.first().copied().unwrap_or("") };
+    let unit = if unit.is_empty() || unit == "-" { String::new() } else { format!(" {unit}") };
+    format!("{symbol} = {}{unit}", num(v, 3))
+}
+
 /// Sweep-study table (K, κ per value and frequency) and plots.
 pub fn sweep_study_outputs(s: &SweepStudy, title: &str) -> Result<(Table, Vec<String>), String> {
     let mut t = Table::new(
@@ -298,7 +311,7 @@ pub fn sweep_study_outputs(s: &SweepStudy, title: &str) -> Result<(Table, Vec<St
             .iter()
             .map(|(v, pts)| {
                 Series::new(
-                    format!("{} = {}", s.parameter.split(' ').next().unwrap_or(""), num(*v, 3)),
+                    parameter_value(&s.parameter, *v),
                     &pts.iter().map(|p| p.omega).collect::<Vec<_>>(),
                     &pts.iter().map(f).collect::<Vec<_>>(),
                     Style::LineMarkers,
@@ -381,4 +394,14 @@ pub fn calibration_json(c: &Calibration) -> Value {
         "evaluations": c.evaluations,
         "points": c.points.iter().map(rig_point_json).collect::<Vec<_>>(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn report_study_legend_names_symbol_and_unit() {
+        assert_eq!(super::parameter_value("bulk modulus β [Pa]", 1.57e9), "β = 1.57e9 Pa");
+        assert_eq!(super::parameter_value("discharge coefficient C_d [-]", 0.6), "C_d = 0.600");
+        assert_eq!(super::parameter_value("x", 2.0), "x = 2.00");
+    }
 }
