@@ -37,6 +37,12 @@ fn main_job_report_has_every_section_and_the_numbers_of_the_other_commands() {
     ] {
         assert!(html.contains(title), "index.html lacks the section {title:?}");
     }
+    // every ice case plots its torques, the coupling twist against ±φ_lim and the speeds
+    for plot in ["Torques — coupling", "Coupling twist and limiter angle", ">\nSpeeds\n<", "linear versus nonlinear"]
+    {
+        let n = html.matches(plot).count();
+        assert!(n >= 4, "index.html has {n} plots {plot:?}, not one per ice case");
+    }
     // self-contained: inline SVG, nothing fetched from the network
     assert!(html.matches("<svg").count() >= 10);
     for external in ["src=\"http", "href=\"http", "<link ", "@import"] {

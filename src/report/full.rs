@@ -99,6 +99,7 @@ pub fn ice_sections(model: &Model, cases: &[IceCaseResult]) -> Result<(Vec<Secti
             text.push(s.clone());
         }
         let mut svgs = vec![rt::overview_svg(r).map_err(out_err)?];
+        svgs.extend(rt::motion_svgs(model, r).map_err(out_err)?);
         svgs.extend(rt::comparison_svgs(r, &c.comparison).map_err(out_err)?.into_iter().take(2));
         sections.push(Section {
             title: format!("Ice class {}, case {}", c.load.class, c.case),

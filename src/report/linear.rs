@@ -41,11 +41,41 @@ pub fn modes_tables(asm: &Assembly, m: &Modes) -> (Table, Table) {
     (u, d)
 }
 
-/// The two nodes with the largest angles, e.g. "flange +1.00, engine −0.03".
+/// The three nodes with the largest angles, e.g. "flange +1.000, engine -0.030, propeller -4.6e-4".
 fn shape_summary(asm: &Assembly, shape: &[f64]) -> String {
     let mut idx: Vec<usize> = (0..shape.len()).collect();
     idx.sort_by(|&a, &b| shape[b].abs().total_cmp(&shape[a].abs()));
-    idx.iter().take(3).map(|&i| format!("{} {:+.3}", asm.model.nodes[i].name, shape[i])).collect::<Vec<_>>().join(", ")
+    idx.iter()
+        .take(3)
+        .map(|&i| format!("{} {}", asm.model.nodes[i].name, signed(shape[i])))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A relative angle with its sign, three decimals; one that would print as ±0.000 in exponent form instead, so
+/// that no "-0.000" appears and a small angle keeps its size.
+fn signed(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() < 5e-4 {
+        format!("{v:+.1e}")
+    } else {
+        format!("{v:+.3}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::signed;
+
+    #[test]
+    fn report_small_angles_print_without_negative_zero() {
+        assert_eq!(signed(-4.6e-4), "-4.6e-4");
+        assert_eq!(signed(4.9e-4), "+4.9e-4");
+        assert_eq!(signed(-0.0306), "-0.031");
+        assert_eq!(signed(1.0), "+1.000");
+        assert_eq!(signed(-0.0), "0");
+    }
 }
 
 /// One node of an undamped mode shape.

@@ -215,6 +215,40 @@ pub fn overview_svg(r: &TransientResult) -> PlotResult {
     line_chart(&format!("Torques — coupling {}", r.coupling), "time [s]", "torque [kN·m]", &s, false)
 }
 
+/// The coupling twist \[mrad\] of every physical coupling against its limiter angle ±φ_lim, and the speeds of
+/// the engine, the propeller and the governor's set-point \[rpm\], over the whole run.
+pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, String> {
+    let (ta, tb) = (r.time.first().copied().unwrap_or(0.0), r.time.last().copied().unwrap_or(1.0));
+    let mut twist = Vec::new();
+    for (e, h) in &model.physical_couplings {
+        let name = &model.elements[*e].name;
+        twist.extend(series(r, &format!("{name} twist"), &format!("{name} twist φ"), 1e3, None, Style::Line));
+        // +φ_lim and −φ_lim as one dashed path; its joining segment lies on the plot's right edge
+        let lim = h.max_twist * 1e3;
+        twist.push(Series {
+            label: format!("{name} ±φ_lim"),
+            points: vec![(ta, lim), (tb, lim), (tb, -lim), (ta, -lim)],
+            style: Style::Dashed,
+        });
+    }
+    let mut out = Vec::new();
+    if !twist.is_empty() {
+        out.push(line_chart("Coupling twist and limiter angle", "time [s]", "twist [mrad]", &twist, false)?);
+    }
+    let rpm = 60.0 / (2.0 * std::f64::consts::PI);
+    let speeds: Vec<Series> = r
+        .channels
+        .iter()
+        .filter(|c| c.name.ends_with(" speed") || c.name.ends_with(" speed set-point"))
+        .filter(|c| !c.name.starts_with("flange"))
+        .filter_map(|c| series(r, &c.name, &c.name, rpm, None, Style::Line))
+        .collect();
+    if !speeds.is_empty() {
+        out.push(line_chart("Speeds", "time [s]", "speed [rpm]", &speeds, false)?);
+    }
+    Ok(out)
+}
+
 /// The model with the coupling's cell count changed (physical model and catalogue data scaled alike).
 pub fn with_cells(model: &Model, cells: usize) -> Model {
     let mut m = model.clone();
