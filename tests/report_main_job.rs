@@ -74,5 +74,10 @@ fn main_job_report_has_every_section_and_the_numbers_of_the_other_commands() {
     assert_eq!(case1["elements"], ice["elements"]);
     assert_eq!(case1["twist_limiter_engaged"], ice["twist_limiter_engaged"]);
     assert_eq!(report["ice"].as_array().unwrap().len(), 4);
+    // and the same peaks with the classic linear coupling as `torvib ice --coupling linear`
+    let classic = json_of(&["ice", "--coupling", "linear", "--no-linear", "--json"]);
+    assert_eq!(case1["classic_linear_coupling"]["coupling"], classic["coupling"]);
+    assert_eq!(case1["classic_linear_coupling"]["elements"], classic["elements"]);
+    assert!(html.contains("physical versus classic linear coupling"));
     let _ = std::fs::remove_dir_all(&dir);
 }

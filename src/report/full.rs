@@ -9,7 +9,7 @@ use crate::error::{ComputeError, Error};
 use crate::model::Model;
 use crate::rig::{self, RigOptions};
 use crate::transient::linearised::{LinearComparison, run_comparison};
-use crate::transient::{TransientOptions, TransientResult};
+use crate::transient::{CouplingChoice, TransientOptions, TransientResult};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
@@ -53,7 +53,11 @@ pub fn coupling_section(model: &Model) -> Result<Option<(Section, Value)>, Error
     Ok(Some((section, rc::rig_json(c, &pts, opts.steady_tolerance))))
 }
 
-/// One ice case: the nonlinear run and its linear comparison.
+/// Damping frequency of the classic linear coupling in the report, the thesis's coupling-ref (§5.1) and the
+/// default of `torvib ice --coupling linear` [rad/s].
+pub const CLASSIC_DAMPING_FREQUENCY: f64 = 43.0;
+
+/// One ice case: the nonlinear run, its linearisation, and the run with the classic linear coupling.
 pub struct IceCaseResult {
     /// Case number (1–4).
     pub case: u32,
@@ -63,6 +67,9 @@ pub struct IceCaseResult {
     pub run: TransientResult,
     /// Linear versus nonlinear.
     pub comparison: LinearComparison,
+    /// The same case with the classic linear coupling (C_Tstat, damping at [`CLASSIC_DAMPING_FREQUENCY`]);
+    /// `None` when the model has no physical coupling (the two runs would be the same).
+    pub classic: Option<TransientResult>,
 }
 
 /// Run ice cases 1–4 of the model's `[ice]` class in parallel. `None` without an `[ice]` section.
@@ -76,7 +83,13 @@ pub fn ice_cases(model: &Model) -> Result<Option<Vec<IceCaseResult>>, Error> {
             let load = model.ice_load(&p)?;
             let opts = TransientOptions { ice: Some(load), ..TransientOptions::default() };
             let (run, comparison) = run_comparison(model, &opts)?;
-            Ok(IceCaseResult { case, load, run, comparison })
+            let classic = if model.physical_couplings.is_empty() {
+                None
+            } else {
+                let coupling = CouplingChoice::Linear { reference_frequency: CLASSIC_DAMPING_FREQUENCY };
+                Some(crate::transient::run(model, &TransientOptions { coupling, ..opts })?)
+            };
+            Ok(IceCaseResult { case, load, run, comparison, classic })
         })
         .collect();
     out.map(Some)
@@ -101,23 +114,33 @@ pub fn ice_sections(model: &Model, cases: &[IceCaseResult]) -> Result<(Vec<Secti
         let mut svgs = vec![rt::overview_svg(r).map_err(out_err)?];
         svgs.extend(rt::motion_svgs(model, r).map_err(out_err)?);
         svgs.extend(rt::comparison_svgs(r, &c.comparison).map_err(out_err)?.into_iter().take(2));
-        sections.push(Section {
-            title: format!("Ice class {}, case {}", c.load.class, c.case),
-            text,
-            svgs,
-            tables: vec![rt::peak_table(r).render(), rt::comparison_table(&c.comparison).render()],
-        });
-        docs.push(rt::ice_json(model, r, &c.load, Some(&c.comparison), simplified.as_deref()));
-        let s = &r.stats;
-        stats.row(vec![
-            format!("ice case {} ({})", c.case, r.coupling),
-            s.n_steps.to_string(),
-            s.n_rejected.to_string(),
-            s.n_rhs.to_string(),
-            s.n_jacobian.to_string(),
-            format!("{} + {}", s.n_lu_real, s.n_lu_complex),
-            format!("{:.1e}", r.energy.relative_error()),
-        ]);
+        let mut tables = vec![rt::peak_table(r).render(), rt::comparison_table(&c.comparison).render()];
+        let mut doc = rt::ice_json(model, r, &c.load, Some(&c.comparison), simplified.as_deref());
+        if let Some(k) = &c.classic {
+            text.push(format!(
+                "Physical versus classic coupling: the same case with the coupling as C_Tstat and the catalogue's \
+                 viscous damping κ·C_Tdyn/ω at {CLASSIC_DAMPING_FREQUENCY} rad/s (the thesis's coupling-ref) \
+                 changes the largest response torque by {} %.",
+                num(rt::largest_q_r_change(r, k) * 100.0, 3)
+            ));
+            tables.push(rt::classic_table(r, k).render());
+            svgs.push(rt::classic_svg(r, k).map_err(out_err)?);
+            doc["classic_linear_coupling"] = rt::ice_json(model, k, &c.load, None, None);
+        }
+        sections.push(Section { title: format!("Ice class {}, case {}", c.load.class, c.case), text, svgs, tables });
+        docs.push(doc);
+        for run in std::iter::once(r).chain(&c.classic) {
+            let s = &run.stats;
+            stats.row(vec![
+                format!("ice case {} ({})", c.case, run.coupling),
+                s.n_steps.to_string(),
+                s.n_rejected.to_string(),
+                s.n_rhs.to_string(),
+                s.n_jacobian.to_string(),
+                format!("{} + {}", s.n_lu_real, s.n_lu_complex),
+                format!("{:.1e}", run.energy.relative_error()),
+            ]);
+        }
     }
     Ok((sections, json!(docs), stats))
 }

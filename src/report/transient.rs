@@ -520,3 +520,96 @@ pub fn comparison_svgs(r: &TransientResult, c: &LinearComparison) -> Result<Vec<
     }
     Ok(svgs)
 }
+
+/// The classic run's name for a physical run's torque channel: the linear coupling has one torque, where the
+/// physical one has its engine-side T1 and propeller-side T2.
+fn classic_name(name: &str) -> &str {
+    name.strip_suffix(" T1 (engine side)").or_else(|| name.strip_suffix(" T2 (propeller side)")).unwrap_or(name)
+}
+
+fn classic_peak<'a>(classic: &'a TransientResult, name: &str) -> Option<&'a crate::transient::PeakRow> {
+    classic
+        .peaks
+        .iter()
+        .find(|k| k.name == name)
+        .or_else(|| classic.peaks.iter().find(|k| k.name == classic_name(name)))
+}
+
+/// The largest relative change of the response torque Q_r from the physical-coupling run `physical` to the
+/// classic-coupling run `classic`, over the elements both report: (Q_r,classic − Q_r,physical)/Q_r,physical of the
+/// element where it is largest in size [-].
+pub fn largest_q_r_change(physical: &TransientResult, classic: &TransientResult) -> f64 {
+    physical
+        .peaks
+        .iter()
+        .filter_map(|p| {
+            let k = classic_peak(classic, &p.name)?;
+            (p.response_torque > 0.0).then(|| (k.response_torque - p.response_torque) / p.response_torque)
+        })
+        .fold(0.0, |a: f64, d| if d.abs() > a.abs() { d } else { a })
+}
+
+/// Peak torques per element with the physical coupling and with the classic linear coupling, and the
+/// difference of Q_r [kN·m], [%].
+pub fn classic_table(physical: &TransientResult, classic: &TransientResult) -> Table {
+    let mut t = Table::new(
+        format!(
+            "Physical coupling ({}) versus classic linear coupling ({}): peaks during the ice",
+            physical.coupling, classic.coupling
+        ),
+        &[
+            "element",
+            "physical max/min [kN·m]",
+            "classic max/min [kN·m]",
+            "Q_r physical [kN·m]",
+            "Q_r classic [kN·m]",
+            "classic − physical [%]",
+        ],
+    );
+    for p in &physical.peaks {
+        let Some(k) = classic_peak(classic, &p.name) else { continue };
+        let change = if p.response_torque > 0.0 {
+            num((k.response_torque - p.response_torque) / p.response_torque * 100.0, 3)
+        } else {
+            "-".into()
+        };
+        t.row(vec![
+            p.name.clone(),
+            format!("{} / {}", num(p.max_torque / 1e3, 5), num(p.min_torque / 1e3, 5)),
+            format!("{} / {}", num(k.max_torque / 1e3, 5), num(k.min_torque / 1e3, 5)),
+            num(p.response_torque / 1e3, 5),
+            num(k.response_torque / 1e3, 5),
+            change,
+        ]);
+    }
+    t
+}
+
+/// The propeller-side coupling torque (or, without a physical coupling's T2 channel, the first torque channel)
+/// with the physical and with the classic coupling through the ice sequence [kN·m].
+pub fn classic_svg(physical: &TransientResult, classic: &TransientResult) -> PlotResult {
+    let name = physical
+        .channels
+        .iter()
+        .find(|c| c.name.ends_with("T2 (propeller side)"))
+        .or_else(|| physical.channels.iter().find(|c| c.torque))
+        .map_or(String::new(), |c| c.name.clone());
+    let window = physical.ice_window.map(|[a, b]| [a - 0.5, b + 1.0]);
+    let s: Vec<Series> = [
+        series(physical, &name, &format!("physical ({})", physical.coupling), 1e-3, window, Style::Line),
+        series(classic, &name, &format!("classic ({})", classic.coupling), 1e-3, window, Style::Dashed).or_else(|| {
+            series(
+                classic,
+                classic_name(&name),
+                &format!("classic ({})", classic.coupling),
+                1e-3,
+                window,
+                Style::Dashed,
+            )
+        }),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    line_chart(&format!("{name}: physical versus classic linear coupling"), "time [s]", "torque [kN·m]", &s, false)
+}
