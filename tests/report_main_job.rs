@@ -79,5 +79,25 @@ fn main_job_report_has_every_section_and_the_numbers_of_the_other_commands() {
     assert_eq!(case1["classic_linear_coupling"]["coupling"], classic["coupling"]);
     assert_eq!(case1["classic_linear_coupling"]["elements"], classic["elements"]);
     assert!(html.contains("physical versus classic linear coupling"));
+    // the page's "changes the response torques Q_r by at most X % (in `E`)" of case 1, recomputed from the two
+    // commands' peaks (the classic coupling reports one torque where the physical one has T1 and T2)
+    let q_r = |doc: &Value, name: &str| -> Option<f64> {
+        let base = name.strip_suffix(" T1 (engine side)").or_else(|| name.strip_suffix(" T2 (propeller side)"));
+        let find = |n: &str| doc["elements"].as_array()?.iter().find(|e| e["name"] == n)?["response_torque"].as_f64();
+        find(name).or_else(|| find(base?))
+    };
+    let (mut worst, mut worst_name) = (0.0f64, String::new());
+    for e in ice["elements"].as_array().unwrap() {
+        let name = e["name"].as_str().unwrap();
+        let (p, k) = (q_r(&ice, name).unwrap(), q_r(&classic, name).unwrap());
+        if ((k - p) / p).abs() > worst.abs() {
+            (worst, worst_name) = ((k - p) / p, name.to_string());
+        }
+    }
+    let text = html.split("changes the response torques Q_r by at most ").nth(1).expect("classic comparison text");
+    let printed: f64 = text.split(" %").next().unwrap().parse().unwrap();
+    assert!((printed - worst * 100.0).abs() <= 1e-3 * (worst * 100.0).abs(), "{printed} % vs {} %", worst * 100.0);
+    let sentence = text.split(").").next().unwrap();
+    assert!(sentence.ends_with(&format!("% (in `{worst_name}`")), "{sentence}");
     let _ = std::fs::remove_dir_all(&dir);
 }

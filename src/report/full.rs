@@ -117,11 +117,12 @@ pub fn ice_sections(model: &Model, cases: &[IceCaseResult]) -> Result<(Vec<Secti
         let mut tables = vec![rt::peak_table(r).render(), rt::comparison_table(&c.comparison).render()];
         let mut doc = rt::ice_json(model, r, &c.load, Some(&c.comparison), simplified.as_deref());
         if let Some(k) = &c.classic {
+            let change = rt::largest_q_r_change(r, k)
+                .map_or("-".into(), |(name, d)| format!("by at most {} % (in `{name}`)", num(d * 100.0, 3)));
             text.push(format!(
                 "Physical versus classic coupling: the same case with the coupling as C_Tstat and the catalogue's \
                  viscous damping κ·C_Tdyn/ω at {CLASSIC_DAMPING_FREQUENCY} rad/s (the thesis's coupling-ref) \
-                 changes the largest response torque by {} %.",
-                num(rt::largest_q_r_change(r, k) * 100.0, 3)
+                 changes the response torques Q_r {change}."
             ));
             tables.push(rt::classic_table(r, k).render());
             svgs.push(rt::classic_svg(r, k).map_err(out_err)?);

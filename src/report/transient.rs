@@ -535,18 +535,18 @@ fn classic_peak<'a>(classic: &'a TransientResult, name: &str) -> Option<&'a crat
         .or_else(|| classic.peaks.iter().find(|k| k.name == classic_name(name)))
 }
 
-/// The largest relative change of the response torque Q_r from the physical-coupling run `physical` to the
-/// classic-coupling run `classic`, over the elements both report: (Q_r,classic − Q_r,physical)/Q_r,physical of the
-/// element where it is largest in size [-].
-pub fn largest_q_r_change(physical: &TransientResult, classic: &TransientResult) -> f64 {
+/// The element whose response torque Q_r changes most (in size) from the physical-coupling run `physical` to the
+/// classic-coupling run `classic`, and that change (Q_r,classic − Q_r,physical)/Q_r,physical [-].
+pub fn largest_q_r_change(physical: &TransientResult, classic: &TransientResult) -> Option<(String, f64)> {
     physical
         .peaks
         .iter()
         .filter_map(|p| {
             let k = classic_peak(classic, &p.name)?;
-            (p.response_torque > 0.0).then(|| (k.response_torque - p.response_torque) / p.response_torque)
+            (p.response_torque > 0.0)
+                .then(|| (p.name.clone(), (k.response_torque - p.response_torque) / p.response_torque))
         })
-        .fold(0.0, |a: f64, d| if d.abs() > a.abs() { d } else { a })
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
 }
 
 /// Peak torques per element with the physical coupling and with the classic linear coupling, and the
