@@ -74,6 +74,7 @@ fn main_job_report_has_every_section_and_the_numbers_of_the_other_commands() {
     assert_eq!(case1["elements"], ice["elements"]);
     assert_eq!(case1["twist_limiter_engaged"], ice["twist_limiter_engaged"]);
     assert_eq!(report["ice"].as_array().unwrap().len(), 4);
+    assert_eq!(report["not_analysed"], serde_json::json!([]), "the reference model has every section");
     // and the same peaks with the classic linear coupling as `torvib ice --coupling linear`
     let classic = json_of(&["ice", "--coupling", "linear", "--no-linear", "--json"]);
     assert_eq!(case1["classic_linear_coupling"]["coupling"], classic["coupling"]);
@@ -99,5 +100,41 @@ fn main_job_report_has_every_section_and_the_numbers_of_the_other_commands() {
     assert!((printed - worst * 100.0).abs() <= 1e-3 * (worst * 100.0).abs(), "{printed} % vs {} %", worst * 100.0);
     let sentence = text.split(").").next().unwrap();
     assert!(sentence.ends_with(&format!("% (in `{worst_name}`")), "{sentence}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn report_of_a_model_without_ice_or_excitation_names_what_it_did_not_analyse() {
+    let dir = std::env::temp_dir().join(format!("torvib-report-small-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("two.toml");
+    std::fs::write(
+        &model,
+        "name = 'two inertias'\n[[inertia]]\nname = 'a'\ninertia = 10.0\n[[inertia]]\nname = 'b'\ninertia = 5.0\n\
+         [[shaft]]\nname = 's'\nfrom = 'a'\nto = 'b'\nstiffness = 1.0e5\n",
+    )
+    .unwrap();
+    let out =
+        Command::new(env!("CARGO_BIN_EXE_torvib")).arg("report").arg(&model).arg("--out").arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let report: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    // no [operating] blades, no [[excitation]], no physical coupling, no [ice]: four reasons, each on the page,
+    // in report.json and on stdout
+    let reasons = report["not_analysed"].as_array().unwrap();
+    assert_eq!(reasons.len(), 4, "{reasons:?}");
+    for (r, key) in reasons.iter().zip(["operating.blades", "[[excitation]]", "physical_model", "[ice]"]) {
+        let r = r.as_str().unwrap();
+        assert!(r.contains(key), "{r} does not name {key}");
+        assert!(html.contains(key), "index.html does not give the reason naming {key}");
+        assert!(stdout.contains(&format!("Not analysed: {r}")));
+    }
+    assert!(html.contains("Not analysed") && html.contains("Solver statistics"));
+    // the one flexible mode: ω = √(k(J1+J2)/(J1·J2))
+    let w = report["modes"]["undamped"][1]["omega_rad_s"].as_f64().unwrap();
+    let exact = (1.0e5f64 * 15.0 / 50.0).sqrt();
+    assert!((w - exact).abs() <= 1e-12 * exact, "{w} vs {exact}");
     let _ = std::fs::remove_dir_all(&dir);
 }

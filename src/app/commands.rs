@@ -887,22 +887,54 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
     bar.inc(1);
     bar.set_message("plots");
     let mut ice_doc = Value::Null;
+    let mut stats_tables = vec![];
     if let Some(cases) = &ice {
         let (s, d, stats) = crate::report::full::ice_sections(&model, cases)?;
         sections.extend(s);
         ice_doc = d;
+        stats_tables.push(stats.render());
+    }
+    // a section the model cannot have is named with the reason, never silently left out
+    let mut not_analysed = Vec::new();
+    if margin.is_none() {
+        not_analysed.push("Ice-class resonance margin: needs `operating.blades` (the number of propeller blades).");
+    }
+    if forced.is_none() {
+        not_analysed.push("Forced response: the model has no `[[excitation]]` entries.");
+    }
+    if coupling_doc.is_null() {
+        not_analysed.push(
+            "Coupling dynamic stiffness and damping: no `[[coupling]]` of kind `catalogue` with a `physical_model`.",
+        );
+    }
+    if ice.is_none() {
+        not_analysed.push("Ice cases 1–4 (time domain): the model has no `[ice]` section.");
+    }
+    if !not_analysed.is_empty() {
         sections.push(Section {
-            title: "Solver statistics".into(),
-            text: vec![format!(
-                "Every eigenpair above meets the residual tolerance {:.0e}; the time-domain runs use the built-in \
-                 Radau IIA (order 5) at rtol {:.0e}.",
-                m.residual_tolerance,
-                TransientOptions::default().rtol
-            )],
+            title: "Not analysed".into(),
+            text: not_analysed.iter().map(|s| s.to_string()).collect(),
             svgs: vec![],
-            tables: vec![stats.render()],
+            tables: vec![],
         });
     }
+    let time_domain = if ice.is_some() {
+        format!(
+            "; the time-domain runs use the built-in Radau IIA (order 5) at rtol {:.0e}",
+            TransientOptions::default().rtol
+        )
+    } else {
+        String::new()
+    };
+    sections.push(Section {
+        title: "Solver statistics".into(),
+        text: vec![format!(
+            "Every eigenpair above meets the residual tolerance {:.0e}{time_domain}.",
+            m.residual_tolerance
+        )],
+        svgs: vec![],
+        tables: stats_tables,
+    });
     bar.inc(1);
     bar.finish_and_clear();
     let html = page(&format!("torvib report — {}", model.name), &format!("Model: {}", model.source), &sections);
@@ -915,6 +947,7 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
         "forced": forced.as_ref().map(rl::forced_json),
         "coupling": coupling_doc,
         "ice": ice_doc,
+        "not_analysed": not_analysed,
     });
     write_file(&dir.join("index.html"), &html)?;
     write_file(&dir.join("report.json"), &format!("{}\n", serde_json::to_string_pretty(&doc).unwrap_or_default()))?;
@@ -926,6 +959,9 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
     text += "\n";
     if let Some(mg) = &margin {
         text += &rl::margin_text(mg);
+    }
+    for n in &not_analysed {
+        text += &format!("Not analysed: {n}\n");
     }
     text += &format!("\nReport written to {} (index.html, report.json)\n", dir.display());
     Ok(Outcome { stdout: text, exit: 0 })
