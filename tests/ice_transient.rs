@@ -338,4 +338,12 @@ fn bad_ice_input_exits_2_with_a_clear_message() {
         .replace("cells = 36 ", "");
     let path = temp_file("no_t07.toml", &text);
     assert_exit_2(&["ice", path.to_str().unwrap(), "--coupling", "linear"], "thickness_07");
+    // no [engine]: the propeller would never reach speed; an input error naming the key, not a failed run
+    let text = torvib::model::REFERENCE_MODEL_TOML
+        .replace("physical_model = \"bc_110_10_45.toml\"", "")
+        .replace("cells = 36 ", "");
+    let start = text.find("[engine]").unwrap();
+    let end = text.find("[ice]").unwrap();
+    let path = temp_file("no_engine.toml", &format!("{}{}", &text[..start], &text[end..]));
+    assert_exit_2(&["ice", path.to_str().unwrap(), "--coupling", "linear"], "key `engine`");
 }

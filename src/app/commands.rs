@@ -907,8 +907,11 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
             "Coupling dynamic stiffness and damping: no `[[coupling]]` of kind `catalogue` with a `physical_model`.",
         );
     }
-    if ice.is_none() {
+    if model.ice_params.is_none() {
         not_analysed.push("Ice cases 1–4 (time domain): the model has no `[ice]` section.");
+    } else if model.engine.is_none() {
+        not_analysed
+            .push("Ice cases 1–4 (time domain): the model has `[ice]` but no `[engine]` to run it up to speed.");
     }
     if !not_analysed.is_empty() {
         sections.push(Section {

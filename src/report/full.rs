@@ -72,9 +72,13 @@ pub struct IceCaseResult {
     pub classic: Option<TransientResult>,
 }
 
-/// Run ice cases 1–4 of the model's `[ice]` class in parallel. `None` without an `[ice]` section.
+/// Run ice cases 1–4 of the model's `[ice]` class in parallel. `None` without an `[ice]` or an `[engine]`
+/// section.
 pub fn ice_cases(model: &Model) -> Result<Option<Vec<IceCaseResult>>, Error> {
     let Some(params) = model.ice_params.clone() else { return Ok(None) };
+    if model.engine.is_none() {
+        return Ok(None);
+    }
     let out: Result<Vec<IceCaseResult>, Error> = (1..=4u32)
         .into_par_iter()
         .map(|case| {

@@ -179,6 +179,15 @@ impl TransientResult {
 
 /// Build the time-domain ODE of a model (exposed for the linearisation and the tests).
 pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error> {
+    if opts.governor && model.engine.is_none() {
+        // without an engine the propeller never reaches speed and the ice sequence never begins
+        return Err(InputError::key(
+            &model.source,
+            "engine",
+            "missing: the time-domain analysis needs an `[engine]` section (governor and speed schedule)",
+        )
+        .into());
+    }
     let mut m = model.clone();
     let mut hydraulic = None;
     let mut coupling_desc = String::from("none");
