@@ -204,7 +204,38 @@ fn series(
         .filter(|(t, _)| window.is_none_or(|[a, b]| **t >= a && **t <= b))
         .map(|(t, v)| (*t, v * scale))
         .collect();
-    Some(Series { label: label.into(), points: pts, style })
+    Some(Series { label: label.into(), points: decimate(pts, PLOT_BUCKETS), style })
+}
+
+/// Buckets across a plot's width: a drawn time series keeps at most 4 points per bucket (far more than the plot's
+/// ~800 pixel columns resolve), so a long run's page stays small.
+const PLOT_BUCKETS: usize = 1500;
+
+/// Min–max decimation of a time series for drawing: `points` split into `buckets` runs of equal length, each
+/// reduced to its first, smallest, largest and last point in time order. Every peak and every end survives; a
+/// series of at most 4·`buckets` points is returned as it is.
+fn decimate(points: Vec<(f64, f64)>, buckets: usize) -> Vec<(f64, f64)> {
+    if points.len() <= 4 * buckets {
+        return points;
+    }
+    let n = points.len();
+    let mut out = Vec::with_capacity(4 * buckets);
+    for b in 0..buckets {
+        let run = &points[b * n / buckets..(b + 1) * n / buckets];
+        let (lo, hi) = run.iter().enumerate().fold((0, 0), |(lo, hi), (i, p)| {
+            (if p.1 < run[lo].1 { i } else { lo }, if p.1 > run[hi].1 { i } else { hi })
+        });
+        let mut keep = [0, lo.min(hi), lo.max(hi), run.len() - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for k in keep {
+            if k != last {
+                out.push(run[k]);
+                last = k;
+            }
+        }
+    }
+    out
 }
 
 /// An overview plot (propeller-end shaft torque, coupling torque, ice torque).
@@ -612,4 +643,32 @@ pub fn classic_svg(physical: &TransientResult, classic: &TransientResult) -> Plo
     .flatten()
     .collect();
     line_chart(&format!("{name}: physical versus classic linear coupling"), "time [s]", "torque [kN·m]", &s, false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimate;
+
+    #[test]
+    fn report_decimation_keeps_every_peak_the_ends_and_the_time_order() {
+        // a slow sine with sharp single-sample spikes: min–max decimation must keep them all
+        let n = 100_000;
+        let mut pts: Vec<(f64, f64)> = (0..n).map(|i| (i as f64 * 1e-4, (i as f64 * 1e-3).sin())).collect();
+        for (k, i) in [(1.0, 12_345), (-1.0, 54_321), (1.0, 99_998)] {
+            pts[i].1 = 5.0 * k;
+        }
+        let d = decimate(pts.clone(), 1500);
+        assert!(d.len() <= 6000 && d.len() >= 1500, "{}", d.len());
+        assert_eq!(d.first(), pts.first());
+        assert_eq!(d.last(), pts.last());
+        for i in [12_345, 54_321, 99_998] {
+            assert!(d.contains(&pts[i]), "spike at {i} lost");
+        }
+        assert!(d.windows(2).all(|w| w[0].0 < w[1].0), "time order");
+        let max = |v: &[(f64, f64)]| v.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        let min = |v: &[(f64, f64)]| v.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        assert_eq!((max(&d), min(&d)), (max(&pts), min(&pts)));
+        // short series are returned unchanged
+        assert_eq!(decimate(pts[..5000].to_vec(), 1500), pts[..5000].to_vec());
+    }
 }
