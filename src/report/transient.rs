@@ -267,13 +267,15 @@ pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, St
         out.push(line_chart("Coupling twist and limiter angle", "time [s]", "twist [mrad]", &twist, false)?);
     }
     let rpm = 60.0 / (2.0 * std::f64::consts::PI);
-    let speeds: Vec<Series> = r
-        .channels
-        .iter()
-        .filter(|c| c.name.ends_with(" speed") || c.name.ends_with(" speed set-point"))
-        .filter(|c| !c.name.starts_with("flange"))
-        .filter_map(|c| series(r, &c.name, &c.name, rpm, None, Style::Line))
+    // the engine's and the propeller's nodes, and the governor's set-point (other nodes follow them closely)
+    let mut names: Vec<String> = [model.engine.as_ref().map(|e| e.node), model.propeller.as_ref().map(|p| p.node)]
+        .into_iter()
+        .flatten()
+        .map(|n| format!("{} speed", model.nodes[n].name))
         .collect();
+    names.dedup();
+    names.push("engine speed set-point".into());
+    let speeds: Vec<Series> = names.iter().filter_map(|n| series(r, n, n, rpm, None, Style::Line)).collect();
     if !speeds.is_empty() {
         out.push(line_chart("Speeds", "time [s]", "speed [rpm]", &speeds, false)?);
     }
