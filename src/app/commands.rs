@@ -758,7 +758,9 @@ fn ice_sweep(
         .iter()
         .map(|c| match c.as_str() {
             "hydraulic" => Ok(CouplingChoice::Hydraulic),
-            "linear" => Ok(CouplingChoice::Linear { reference_frequency: 43.0 }),
+            "linear" => {
+                Ok(CouplingChoice::Linear { reference_frequency: crate::transient::COUPLING_REF_DAMPING_FREQUENCY })
+            }
             other => Err(InputError::argument("--couplings", format!("`{other}` is not hydraulic or linear"))),
         })
         .collect::<Result<Vec<_>, _>>()?;

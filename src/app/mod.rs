@@ -75,7 +75,7 @@ pub struct IceArgs {
     #[arg(long, default_value = "hydraulic")]
     pub coupling: String,
     /// Damping frequency of the linear coupling [rad/s].
-    #[arg(long, default_value_t = 43.0)]
+    #[arg(long, default_value_t = crate::transient::COUPLING_REF_DAMPING_FREQUENCY)]
     pub linear_damping_frequency: f64,
     /// Cells of the hydraulic coupling (default the model's).
     #[arg(long)]

@@ -9,7 +9,7 @@ use crate::error::{ComputeError, Error};
 use crate::model::Model;
 use crate::rig::{self, RigOptions};
 use crate::transient::linearised::{LinearComparison, run_comparison};
-use crate::transient::{CouplingChoice, TransientOptions, TransientResult};
+use crate::transient::{COUPLING_REF_DAMPING_FREQUENCY, CouplingChoice, TransientOptions, TransientResult};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
@@ -53,10 +53,6 @@ pub fn coupling_section(model: &Model) -> Result<Option<(Section, Value)>, Error
     Ok(Some((section, rc::rig_json(c, &pts, opts.steady_tolerance))))
 }
 
-/// Damping frequency of the classic linear coupling in the report, the thesis's coupling-ref (§5.1) and the
-/// default of `torvib ice --coupling linear` [rad/s].
-pub const CLASSIC_DAMPING_FREQUENCY: f64 = 43.0;
-
 /// One ice case: the nonlinear run, its linearisation, and the run with the classic linear coupling.
 pub struct IceCaseResult {
     /// Case number (1–4).
@@ -67,7 +63,7 @@ pub struct IceCaseResult {
     pub run: TransientResult,
     /// Linear versus nonlinear.
     pub comparison: LinearComparison,
-    /// The same case with the classic linear coupling (C_Tstat, damping at [`CLASSIC_DAMPING_FREQUENCY`]);
+    /// The same case with the classic linear coupling (C_Tstat, damping at [`COUPLING_REF_DAMPING_FREQUENCY`]);
     /// `None` when the model has no physical coupling (the two runs would be the same).
     pub classic: Option<TransientResult>,
 }
@@ -90,7 +86,7 @@ pub fn ice_cases(model: &Model) -> Result<Option<Vec<IceCaseResult>>, Error> {
             let classic = if model.physical_couplings.is_empty() {
                 None
             } else {
-                let coupling = CouplingChoice::Linear { reference_frequency: CLASSIC_DAMPING_FREQUENCY };
+                let coupling = CouplingChoice::Linear { reference_frequency: COUPLING_REF_DAMPING_FREQUENCY };
                 Some(crate::transient::run(model, &TransientOptions { coupling, ..opts })?)
             };
             Ok(IceCaseResult { case, load, run, comparison, classic })
@@ -125,7 +121,7 @@ pub fn ice_sections(model: &Model, cases: &[IceCaseResult]) -> Result<(Vec<Secti
                 .map_or("-".into(), |(name, d)| format!("by at most {} % (in `{name}`)", num(d * 100.0, 3)));
             text.push(format!(
                 "Physical versus classic coupling: the same case with the coupling as C_Tstat and the catalogue's \
-                 viscous damping κ·C_Tdyn/ω at {CLASSIC_DAMPING_FREQUENCY} rad/s (the thesis's coupling-ref) \
+                 viscous damping κ·C_Tdyn/ω at {COUPLING_REF_DAMPING_FREQUENCY} rad/s (the thesis's coupling-ref) \
                  changes the response torques Q_r {change}."
             ));
             tables.push(rt::classic_table(r, k).render());

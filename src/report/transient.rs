@@ -7,7 +7,7 @@ use crate::ice::IceLoad;
 use crate::model::{ElementKind, Model};
 use crate::transient::linearised::LinearComparison;
 use crate::transient::sweep::SweepOutput;
-use crate::transient::{CouplingChoice, TransientOptions, TransientResult, run};
+use crate::transient::{CouplingChoice, PeakRow, TransientOptions, TransientResult, run};
 use serde_json::{Value, json};
 use std::path::Path;
 
@@ -554,31 +554,33 @@ pub fn comparison_svgs(r: &TransientResult, c: &LinearComparison) -> Result<Vec<
     Ok(svgs)
 }
 
-/// The classic run's name for a physical run's torque channel: the linear coupling has one torque, where the
-/// physical one has its engine-side T1 and propeller-side T2.
-fn classic_name(name: &str) -> &str {
+/// The classic run's name for a physical run's torque channel `name`: the same name where the classic run has
+/// it, else the coupling's one torque where the physical run has its engine-side T1 and propeller-side T2.
+fn classic_name<'a>(classic: &TransientResult, name: &'a str) -> &'a str {
+    if classic.channel(name).is_some() {
+        return name;
+    }
     name.strip_suffix(" T1 (engine side)").or_else(|| name.strip_suffix(" T2 (propeller side)")).unwrap_or(name)
 }
 
-fn classic_peak<'a>(classic: &'a TransientResult, name: &str) -> Option<&'a crate::transient::PeakRow> {
-    classic
-        .peaks
-        .iter()
-        .find(|k| k.name == name)
-        .or_else(|| classic.peaks.iter().find(|k| k.name == classic_name(name)))
+/// Each physical-run peak with the classic run's peak of the same element and the relative change of Q_r,
+/// (Q_r,classic − Q_r,physical)/Q_r,physical [-] (`None` where Q_r,physical is 0).
+fn q_r_changes<'a>(
+    physical: &'a TransientResult,
+    classic: &'a TransientResult,
+) -> impl Iterator<Item = (&'a PeakRow, &'a PeakRow, Option<f64>)> {
+    physical.peaks.iter().filter_map(move |p| {
+        let k = classic.peaks.iter().find(|k| k.name == classic_name(classic, &p.name))?;
+        let change = (p.response_torque > 0.0).then(|| (k.response_torque - p.response_torque) / p.response_torque);
+        Some((p, k, change))
+    })
 }
 
 /// The element whose response torque Q_r changes most (in size) from the physical-coupling run `physical` to the
 /// classic-coupling run `classic`, and that change (Q_r,classic − Q_r,physical)/Q_r,physical [-].
 pub fn largest_q_r_change(physical: &TransientResult, classic: &TransientResult) -> Option<(String, f64)> {
-    physical
-        .peaks
-        .iter()
-        .filter_map(|p| {
-            let k = classic_peak(classic, &p.name)?;
-            (p.response_torque > 0.0)
-                .then(|| (p.name.clone(), (k.response_torque - p.response_torque) / p.response_torque))
-        })
+    q_r_changes(physical, classic)
+        .filter_map(|(p, _, d)| Some((p.name.clone(), d?)))
         .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
 }
 
@@ -599,20 +601,14 @@ pub fn classic_table(physical: &TransientResult, classic: &TransientResult) -> T
             "classic − physical [%]",
         ],
     );
-    for p in &physical.peaks {
-        let Some(k) = classic_peak(classic, &p.name) else { continue };
-        let change = if p.response_torque > 0.0 {
-            num((k.response_torque - p.response_torque) / p.response_torque * 100.0, 3)
-        } else {
-            "-".into()
-        };
+    for (p, k, change) in q_r_changes(physical, classic) {
         t.row(vec![
             p.name.clone(),
             format!("{} / {}", num(p.max_torque / 1e3, 5), num(p.min_torque / 1e3, 5)),
             format!("{} / {}", num(k.max_torque / 1e3, 5), num(k.min_torque / 1e3, 5)),
             num(p.response_torque / 1e3, 5),
             num(k.response_torque / 1e3, 5),
-            change,
+            change.map_or("-".into(), |d| num(d * 100.0, 3)),
         ]);
     }
     t
@@ -630,16 +626,14 @@ pub fn classic_svg(physical: &TransientResult, classic: &TransientResult) -> Plo
     let window = physical.ice_window.map(|[a, b]| [a - 0.5, b + 1.0]);
     let s: Vec<Series> = [
         series(physical, &name, &format!("physical ({})", physical.coupling), 1e-3, window, Style::Line),
-        series(classic, &name, &format!("classic ({})", classic.coupling), 1e-3, window, Style::Dashed).or_else(|| {
-            series(
-                classic,
-                classic_name(&name),
-                &format!("classic ({})", classic.coupling),
-                1e-3,
-                window,
-                Style::Dashed,
-            )
-        }),
+        series(
+            classic,
+            classic_name(classic, &name),
+            &format!("classic ({})", classic.coupling),
+            1e-3,
+            window,
+            Style::Dashed,
+        ),
     ]
     .into_iter()
     .flatten()

@@ -13,6 +13,10 @@ use crate::system::{Assembly, OutputKind, TorqueLaw};
 use std::ops::ControlFlow;
 pub use system::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
 
+/// Damping frequency of the classic linear coupling, the thesis's coupling-ref (§5.1): the default of
+/// `torvib ice --coupling linear`, of the sweeps and of the report [rad/s].
+pub const COUPLING_REF_DAMPING_FREQUENCY: f64 = 43.0;
+
 /// How the coupling is modelled in the time domain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CouplingChoice {
