@@ -160,7 +160,71 @@ impl Error {
     }
 }
 
-/// Collapse a message to one line (error messages from parsers may contain newlines).
+/// Collapse a message to one line (error messages from parsers may contain newlines), with its long numbers
+/// in short form ([`short_numbers`]).
 pub fn one_line(s: String) -> String {
-    if s.contains('\n') { s.split_whitespace().collect::<Vec<_>>().join(" ") } else { s }
+    let s = if s.contains('\n') { s.split_whitespace().collect::<Vec<_>>().join(" ") } else { s };
+    short_numbers(&s)
+}
+
+/// A number for a message: plain when that is short (`0.25`, `1200`), else in exponent form (`1e-308`,
+/// `2.5e20`), never the 300 digits Rust's `{}` prints for 1e-308.
+pub fn short(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 12 || !x.is_finite() { plain } else { format!("{x:e}") }
+}
+
+/// Rewrite each long decimal number in a message (more than 17 characters, as Rust's `{}` prints 1e-308 or
+/// 1e300) in the short form of [`short`]. A number counts only when it stands alone: not part of a path or a
+/// name (no letter, `_`, `/`, `\` or file extension next to it).
+pub fn short_numbers(s: &str) -> String {
+    let b = s.as_bytes();
+    let glued = |c: u8| c.is_ascii_alphanumeric() || c == b'_' || c == b'/' || c == b'\\';
+    let mut out = String::with_capacity(s.len());
+    let mut i = 0;
+    let mut copied = 0;
+    while i < b.len() {
+        if b[i].is_ascii_digit() && (i == 0 || !glued(b[i - 1]) && b[i - 1] != b'.') {
+            let start = i;
+            let mut j = i;
+            while j < b.len()
+                && (b[j].is_ascii_digit() || (b[j] == b'.' && j + 1 < b.len() && b[j + 1].is_ascii_digit()))
+            {
+                j += 1;
+            }
+            let extension = b[j..].first() == Some(&b'.') && b.get(j + 1).is_some_and(|&c| glued(c));
+            let alone = j == b.len() || !glued(b[j]) && !extension;
+            if alone
+                && j - start > 17
+                && let Ok(x) = s[start..j].parse::<f64>()
+            {
+                out.push_str(&s[copied..start]);
+                out.push_str(&short(x));
+                copied = j;
+            }
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+    out.push_str(&s[copied..]);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_numbers_in_messages_are_shortened_and_paths_are_not() {
+        let tiny = format!("must be ≥ {}, got {}", f64::MIN_POSITIVE, 1e300);
+        assert!(tiny.len() > 300);
+        assert_eq!(short_numbers(&tiny), "must be ≥ 2.2250738585072014e-308, got 1e300");
+        assert_eq!(short_numbers("got 0.25 and 1200"), "got 0.25 and 1200");
+        let path = "/tmp/run_123456789012345678901234/model.toml: 1234567890123456789012.toml";
+        assert_eq!(short_numbers(path), path);
+        assert_eq!(short(1e-308), "1e-308");
+        assert_eq!(short(0.001), "0.001");
+        assert_eq!(short(123456.5), "123456.5");
+    }
 }

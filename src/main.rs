@@ -9,13 +9,21 @@ fn main() -> ExitCode {
     match torvib::app::run(cli) {
         Ok(outcome) => {
             let mut out = std::io::stdout().lock();
-            // a closed pipe (e.g. `| head`) is not an error worth a panic
-            let _ = out.write_all(outcome.stdout.as_bytes());
-            let _ = out.flush();
-            ExitCode::from(u8::try_from(outcome.exit).unwrap_or(1))
+            match out.write_all(outcome.stdout.as_bytes()).and_then(|_| out.flush()) {
+                Ok(()) => ExitCode::from(u8::try_from(outcome.exit).unwrap_or(1)),
+                // a closed pipe (e.g. `| head`): the reader wanted no more, so end quietly
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                    ExitCode::from(u8::try_from(outcome.exit).unwrap_or(1))
+                }
+                Err(e) => {
+                    let done = outcome.done.map(|d| format!(" (the computation finished, {d})")).unwrap_or_default();
+                    eprintln!("torvib: error: stdout: cannot write: {e}{done}");
+                    ExitCode::from(1)
+                }
+            }
         }
         Err(e) => {
-            eprintln!("torvib: error: {e}");
+            eprintln!("torvib: error: {}", torvib::error::short_numbers(&e.to_string()));
             ExitCode::from(u8::try_from(e.exit_status()).unwrap_or(1))
         }
     }

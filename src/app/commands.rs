@@ -1,5 +1,6 @@
 //! The commands behind the CLI.
 
+use super::output::Staged;
 use super::{CalibrateArgs, Cli, Command, IceArgs, OutputArgs, RigArgs};
 use crate::coupling::hydraulic::{self, HydraulicCoupling};
 use crate::error::{Error, InputError};
@@ -22,10 +23,19 @@ pub struct Outcome {
     pub stdout: String,
     /// Exit status (0 success, 1 a failed check).
     pub exit: i32,
+    /// What the computation reached when it decided a check (e.g. `verdict PASS`), told with a failed write of
+    /// stdout so that it is not mistaken for a failed check.
+    pub done: Option<String>,
 }
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<Outcome, Error> {
+    // outputs are checked before any work, against the inputs (which are never overwritten)
+    let (inputs, outputs) = cli.command.paths();
+    inputs.iter().for_each(|p| super::output::protect(p));
+    for (option, path, kind) in outputs {
+        super::output::check(option, path, kind)?;
+    }
     match cli.command {
         Command::Modes { model, speed_rpm, count, out } => modes(model, speed_rpm, count, &out),
         Command::Campbell { model, from_rpm, to_rpm, steps, orders, count, out } => {
@@ -49,29 +59,48 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
             seed,
             shard,
             output,
-        } => ice_sweep(model, classes, cases, speed_factors, start_angles_deg, couplings, random, seed, shard, &output),
-        Command::IceMerge { files, output } => ice_merge(&files, &output),
+        } => ice_sweep(
+            model,
+            classes,
+            cases,
+            speed_factors,
+            start_angles_deg,
+            couplings,
+            random,
+            seed,
+            shard,
+            &(&output).into(),
+        ),
+        Command::IceMerge { files, output } => ice_merge(&files, &(&output).into()),
         Command::Catalogue { coupling, omega_rad_s, out } => catalogue(coupling, omega_rad_s, &out),
-        Command::Coupling { coupling, out } => coupling_info(coupling, &out),
+        Command::Coupling { coupling, out } => coupling_info(coupling, &(&out).into()),
         Command::Rig { coupling, rig, out } => rig_command(coupling, &rig, &out),
         Command::Calibrate { coupling, fit, out } => calibrate(coupling, &fit, &out),
         Command::Studies { coupling, out, quick } => studies(coupling, &out, quick),
         Command::Beam { length, height, width, youngs_modulus, density, modes, out } => {
-            beam(crate::beam::RectangularBeam { length, height, width, youngs_modulus, density }, modes, &out)
+            beam(crate::beam::RectangularBeam { length, height, width, youngs_modulus, density }, modes, &(&out).into())
         }
     }
 }
 
 fn load(path: &Option<PathBuf>) -> Result<Model, Error> {
-    match path {
-        Some(p) => Ok(Model::from_file(p)?),
-        None => Ok(reference_model()),
+    let model = match path {
+        Some(p) => Model::from_file(p)?,
+        None => reference_model(),
+    };
+    // the coupling parameter files the model names are inputs too
+    for (_, h) in &model.physical_couplings {
+        super::output::protect(Path::new(&h.source));
     }
+    Ok(model)
 }
 
+/// A number option: finite, at least `min`, and within the model files' magnitude bound
+/// ([`crate::model::MAGNITUDE_RANGE`]) so that nothing computed from it overflows.
 fn finite_arg(name: &str, v: f64, min: f64) -> Result<f64, Error> {
-    if !v.is_finite() || v < min {
-        return Err(InputError::argument(name, format!("must be a finite number ≥ {min}, got {v}")).into());
+    let max = crate::model::MAGNITUDE_RANGE.1;
+    if !v.is_finite() || v < min || v.abs() > max {
+        return Err(InputError::argument(name, format!("must be a finite number in {min} … {max:e}, got {v}")).into());
     }
     Ok(v)
 }
@@ -91,12 +120,16 @@ fn count_arg(count: Option<usize>) -> Result<Option<usize>, Error> {
     Ok(count)
 }
 
-fn write_file(path: &Path, content: &str) -> Result<(), Error> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| Error::Output { path: dir.display().to_string(), reason: e.to_string() })?;
+/// Refuse a result with a NaN or an infinity in it, naming the field: no such number is printed or written.
+fn no_non_finite<T: serde::Serialize>(doc: &T) -> Result<(), Error> {
+    match crate::report::finite::first_non_finite(doc) {
+        None => Ok(()),
+        Some(path) => Err(crate::error::ComputeError::failed(
+            "output",
+            format!("the result has a non-finite number at `{path}`; nothing was printed or written"),
+        )
+        .into()),
     }
-    std::fs::write(path, content).map_err(|e| Error::Output { path: path.display().to_string(), reason: e.to_string() })
 }
 
 /// Write CSV and plot files if asked, then return the JSON or the text.
@@ -108,14 +141,40 @@ fn finish<T: serde::Serialize>(
     svg: Option<&dyn Fn() -> plot::PlotResult>,
     exit: i32,
 ) -> Result<Outcome, Error> {
-    if let (Some(path), Some(t)) = (&out.csv, csv) {
-        write_file(path, &t.to_csv())?;
+    finish_check(out, text, doc, csv, svg, exit, None, Staged::default())
+}
+
+/// [`finish`] for a command that decides a check; `done` (e.g. `verdict PASS`) goes with any failed write, and
+/// `files` are the command's own output files, written together with the CSV and the plot.
+#[allow(clippy::too_many_arguments)]
+fn finish_check<T: serde::Serialize>(
+    out: &OutputArgs,
+    text: String,
+    doc: T,
+    csv: Option<&Table>,
+    svg: Option<&dyn Fn() -> plot::PlotResult>,
+    exit: i32,
+    done: Option<String>,
+    mut files: Staged,
+) -> Result<Outcome, Error> {
+    no_non_finite(&doc)?;
+    if let Some((row, column)) = csv.and_then(Table::first_infinite_cell) {
+        return Err(crate::error::ComputeError::failed(
+            "output",
+            format!("row {row} of the table has an infinite `{column}`; nothing was printed or written"),
+        )
+        .into());
+    }
+    if let Some(path) = &out.csv {
+        let t = csv.ok_or_else(|| InputError::argument("--csv", "this command has no table to write"))?;
+        files.add(path.clone(), t.to_csv());
     }
     if let Some(path) = &out.plot {
         let draw = svg.ok_or_else(|| InputError::argument("--plot", "this command has no plot"))?;
         let s = draw().map_err(|e| Error::Output { path: path.display().to_string(), reason: e })?;
-        write_file(path, &s)?;
+        files.add(path.clone(), s);
     }
+    files.commit(done.as_deref())?;
     let stdout = if out.json {
         let mut s = serde_json::to_string_pretty(&doc)
             .map_err(|e| Error::Output { path: "stdout".into(), reason: e.to_string() })?;
@@ -124,7 +183,7 @@ fn finish<T: serde::Serialize>(
     } else {
         text
     };
-    Ok(Outcome { stdout, exit })
+    Ok(Outcome { stdout, exit, done })
 }
 
 fn header(model: &Model) -> String {
@@ -169,6 +228,23 @@ fn speed_grid(from_rpm: f64, to_rpm: f64, steps: usize) -> Result<Vec<f64>, Erro
         );
     }
     Ok((0..steps).map(|i| rpm_to_rad_s(from_rpm + (to_rpm - from_rpm) * i as f64 / (steps - 1) as f64)).collect())
+}
+
+/// Remove the grid points at which a free train is singular; returns how many were removed.
+fn exclude_singular(grid: &mut Vec<f64>, singular: impl Fn(f64) -> bool) -> usize {
+    let before = grid.len();
+    grid.retain(|&x| !singular(x));
+    before - grid.len()
+}
+
+/// The note printed (on stderr and below the table) when grid points were excluded.
+fn excluded_note(excluded: usize, why: &str) -> String {
+    if excluded == 0 {
+        return String::new();
+    }
+    let note = format!("Note: {excluded} grid point(s) {why} excluded: the response there is singular.\n");
+    eprint!("torvib: {note}");
+    note
 }
 
 fn default_top_rpm(model: &Model) -> f64 {
@@ -255,7 +331,17 @@ fn margin(path: Option<PathBuf>, out: &OutputArgs) -> Result<Outcome, Error> {
         let (b, op) = band(&model);
         plot::campbell_svg(&c, b, op, &format!("Blade-order margin — {}", model.name))
     };
-    finish(out, text, rl::margin_json(&m), Some(&t), Some(&draw), if m.pass { 0 } else { 1 })
+    let done = format!("verdict {}", if m.pass { "PASS" } else { "FAIL" });
+    finish_check(
+        out,
+        text,
+        rl::margin_json(&m),
+        Some(&t),
+        Some(&draw),
+        if m.pass { 0 } else { 1 },
+        Some(done),
+        Staged::default(),
+    )
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -299,12 +385,22 @@ fn response(
     if log && lo <= 0.0 {
         return Err(InputError::argument("--from-hz", "must be > 0 with --log").into());
     }
-    let freqs = linear::frequency_grid(lo, hi, points, log);
+    let mut freqs = linear::frequency_grid(lo, hi, points, log);
+    let floor_hz = asm.singular_frequency_floor() / (2.0 * std::f64::consts::PI);
+    let excluded = exclude_singular(&mut freqs, |f| f < floor_hz);
+    if freqs.is_empty() {
+        return Err(InputError::argument(
+            "--to-hz",
+            format!("every frequency is below {floor_hz:.3e} Hz, where the free train's receptance is singular"),
+        )
+        .into());
+    }
+    let note = excluded_note(excluded, &format!("below {floor_hz:.3e} Hz (the free train's rigid-body mode)"));
     let tf = linear::transfer(&asm, speed, node, &[&o], &freqs)?.remove(0);
     let unit = format!("{}/(N·m)", o.unit());
     let t = rl::transfer_table(&tf, &unit);
     let text = format!(
-        "{}Transfer function {} → {} at {} rpm\n{}",
+        "{}Transfer function {} → {} at {} rpm\n{}{note}",
         header(&model),
         input,
         output,
@@ -323,6 +419,14 @@ fn forced(
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
     let model = load(&path)?;
+    if model.excitations.is_empty() {
+        return Err(InputError::key(
+            &model.source,
+            "excitation",
+            "missing: a forced response needs at least one [[excitation]] (node, order, amplitude)",
+        )
+        .into());
+    }
     let asm = Assembly::new(&model);
     let (dlo, dhi) = model
         .operating
@@ -330,10 +434,29 @@ fn forced(
         .map_or((0.0, 1000.0), |o| (0.8 * rad_s_to_rpm(o.min_speed), 1.2 * rad_s_to_rpm(o.max_speed)));
     let from = finite_arg("--from-rpm", from_rpm.unwrap_or(dlo), 0.0)?;
     let to = finite_arg("--to-rpm", to_rpm.unwrap_or(dhi), 0.0)?;
-    let speeds = speed_grid(from, to, steps)?;
+    let mut speeds = speed_grid(from, to, steps)?;
+    // the lowest excitation frequency at a speed of the grid
+    let lowest_order =
+        model.excitations.iter().map(|x| x.order * model.speed_ratios[x.node]).fold(f64::INFINITY, f64::min);
+    let floor = asm.singular_frequency_floor();
+    let excluded = exclude_singular(&mut speeds, |s| lowest_order * s < floor);
+    if speeds.is_empty() {
+        return Err(InputError::argument(
+            "--to-rpm",
+            format!(
+                "every speed is below {:.3e} rpm, where the free train's lowest excitation is singular",
+                rad_s_to_rpm(floor / lowest_order)
+            ),
+        )
+        .into());
+    }
+    let note = excluded_note(
+        excluded,
+        &format!("below {:.3e} rpm (the free train's rigid-body mode)", rad_s_to_rpm(floor / lowest_order)),
+    );
     let fr = linear::forced_response(&asm, &speeds)?;
     let t = rl::forced_table(&fr);
-    let text = header(&model) + &t.render();
+    let text = header(&model) + &t.render() + &note;
     let draw = || plot::forced_svg(&fr, &format!("Vibratory torque — {}", model.name));
     finish(out, text, rl::forced_json(&fr), Some(&t), Some(&draw), 0)
 }
@@ -367,7 +490,26 @@ fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize) -> Resu
             if l.is_empty() {
                 return Err(InputError::argument("--omega-rad-s", "give at least one frequency").into());
             }
-            l.iter().map(|&w| finite_arg("--omega-rad-s", w, f64::MIN_POSITIVE)).collect()
+            let w0 = c.catalogue.characteristic_frequency;
+            let [lo, hi] = crate::coupling::catalogue::FREQUENCY_RATIO_RANGE;
+            l.iter()
+                .map(|&w| {
+                    if w.is_finite() && (lo * w0..=hi * w0).contains(&w) {
+                        Ok(w)
+                    } else {
+                        Err(InputError::argument(
+                            "--omega-rad-s",
+                            format!(
+                                "must lie in {} … {} rad/s ({lo} … {hi}·ω0 of this coupling), got {}",
+                                crate::error::short(lo * w0),
+                                crate::error::short(hi * w0),
+                                crate::error::short(w)
+                            ),
+                        )
+                        .into())
+                    }
+                })
+                .collect()
         }
         None => Ok(rig::studies::catalogue_frequencies(c, points)),
     }
@@ -615,22 +757,23 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
         }
     };
     let cal = rig::calibrate::calibrate(&c, &w, &opts, &progress)?;
+    let mut files = Staged::default();
     if let Some(file) = &a.write {
         let original = match &path {
-            Some(p) => std::fs::read_to_string(p)
-                .map_err(|e| InputError::Read { file: p.display().to_string(), reason: e.to_string() })?,
+            Some(p) => crate::model::read::read_text(p, crate::model::read::MAX_MODEL_FILE_BYTES)?,
             None => hydraulic::BC_110_TOML.to_string(),
         };
         let command: Vec<String> = std::env::args().skip(1).collect();
         let text = rig::calibrated_file::calibrated_file(&original, &cal, &format!("torvib {}", command.join(" ")))
             .map_err(|e| Error::Output { path: file.display().to_string(), reason: e })?;
-        write_file(file, &text)?;
+        files.add(file.clone(), text);
     }
     let text = rc::calibration_text(&cal);
     let t = rc::calibration_table(&cal);
     let draw = || rc::rig_plots(&cal.rig_points, "calibrated").map(|(k, d)| crate::report::plot::stack(&[k, d]));
     let exit = if cal.termination.converged && cal.meets_target() { 0 } else { 1 };
-    finish(out, text, rc::calibration_json(&cal), Some(&t), Some(&draw), exit)
+    let done = if exit == 0 { "the fit meets its target" } else { "the fit misses its target" };
+    finish_check(out, text, rc::calibration_json(&cal), Some(&t), Some(&draw), exit, Some(done.into()), files)
 }
 
 fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Error> {
@@ -710,13 +853,16 @@ fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Er
         csv.push((format!("study_{}", study.parameter.split(' ').next().unwrap_or("x").replace(['(', ')'], "")), t));
     }
     let html = page(&format!("torvib coupling studies — {}", c.name), &format!("Parameters: {}", c.source), &sections);
-    write_file(&dir.join("index.html"), &html)?;
+    let mut files = Staged::default();
+    files.add(dir.join("index.html"), html);
     for (name, t) in &csv {
-        write_file(&dir.join(format!("{name}.csv")), &t.to_csv())?;
+        files.add(dir.join(format!("{name}.csv")), t.to_csv());
     }
+    files.commit(None)?;
     Ok(Outcome {
         stdout: format!("Studies written to {} (index.html and {} CSV tables)\n", dir.display(), csv.len()),
         exit: 0,
+        done: None,
     })
 }
 
@@ -837,13 +983,17 @@ fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &Out
         }
     }
     let doc = rt::ice_json(&model, &r, &load, cmp.as_ref(), simplified.as_ref());
+    let mut files = Staged::default();
     if let Some(d) = dir {
-        rt::write_outputs(d, &model, &r, cmp.as_ref(), &opts)
-            .map_err(|e| Error::Output { path: d.display().to_string(), reason: e })?;
+        for (name, content) in rt::outputs(&model, &r, cmp.as_ref(), &opts)
+            .map_err(|e| Error::Output { path: d.display().to_string(), reason: e })?
+        {
+            files.add(d.join(name), content);
+        }
         text += &format!("\nTime series, plots and index.html written to {}\n", d.display());
     }
     let draw = || rt::run_up_and_ice_svgs(&r).map(|s| rt::stacked(&s));
-    finish(out, text, doc, Some(&peaks), Some(&draw), 0)
+    finish_check(out, text, doc, Some(&peaks), Some(&draw), 0, None, files)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -927,11 +1077,26 @@ fn ice_merge(files: &[PathBuf], out: &OutputArgs) -> Result<Outcome, Error> {
     let mut parts = Vec::new();
     for f in files {
         let file = f.display().to_string();
-        let text =
-            std::fs::read_to_string(f).map_err(|e| InputError::Read { file: file.clone(), reason: e.to_string() })?;
+        let text = crate::model::read::read_text(f, crate::model::read::MAX_SHARD_FILE_BYTES)?;
         let part: SweepOutput = serde_json::from_str(&text)
             .map_err(|e| InputError::key(&file, "(document)", format!("not an ice-sweep JSON output: {e}")))?;
         parts.push(part);
+    }
+    if let Some(i) = parts.iter().position(|p| p.fingerprint != parts[0].fingerprint) {
+        return Err(InputError::argument(
+            "FILES",
+            format!(
+                "`{}` (fingerprint {}, model `{}`) and `{}` (fingerprint {}, model `{}`) are shards of different \
+                 sweeps: another model, other sweep options or another torvib version",
+                files[i].display(),
+                parts[i].fingerprint,
+                parts[i].model,
+                files[0].display(),
+                parts[0].fingerprint,
+                parts[0].model
+            ),
+        )
+        .into());
     }
     let merged = merge(&parts).map_err(|e| InputError::argument("FILES", e))?;
     let t = rt::sweep_table(&merged);
@@ -1095,8 +1260,13 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
         "ice": ice_doc,
         "not_analysed": not_analysed,
     });
-    write_file(&dir.join("index.html"), &html)?;
-    write_file(&dir.join("report.json"), &format!("{}\n", serde_json::to_string_pretty(&doc).unwrap_or_default()))?;
+    no_non_finite(&doc)?;
+    let mut files = Staged::default();
+    files.add(dir.join("index.html"), html);
+    let json = serde_json::to_string_pretty(&doc)
+        .map_err(|e| Error::Output { path: dir.join("report.json").display().to_string(), reason: e.to_string() })?;
+    files.add(dir.join("report.json"), json + "\n");
+    files.commit(None)?;
 
     let mut text = header(&model);
     text += &u.render();
@@ -1110,5 +1280,5 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
         text += &format!("Not analysed: {n}\n");
     }
     text += &format!("\nReport written to {} (index.html, report.json)\n", dir.display());
-    Ok(Outcome { stdout: text, exit: 0 })
+    Ok(Outcome { stdout: text, exit: 0, done: None })
 }

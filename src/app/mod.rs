@@ -5,6 +5,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod commands;
+mod output;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -32,6 +33,37 @@ pub struct OutputArgs {
     /// Also write an SVG plot to FILE.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+}
+
+/// Output options of the commands with a table but no plot.
+#[derive(Debug, Clone, Args, Default)]
+pub struct TableArgs {
+    /// Print one JSON document on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the main table as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+impl From<&TableArgs> for OutputArgs {
+    fn from(t: &TableArgs) -> Self {
+        OutputArgs { json: t.json, csv: t.csv.clone(), plot: None }
+    }
+}
+
+/// Output options of the commands whose result is a document only.
+#[derive(Debug, Clone, Args, Default)]
+pub struct JsonArgs {
+    /// Print one JSON document on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl From<&JsonArgs> for OutputArgs {
+    fn from(t: &JsonArgs) -> Self {
+        OutputArgs { json: t.json, csv: None, plot: None }
+    }
 }
 
 /// Options of the virtual test rig.
@@ -283,9 +315,9 @@ pub enum Command {
         /// Retained flexible modes N.
         #[arg(long, default_value_t = 5)]
         modes: usize,
-        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
+        /// Output options: `--json`.
         #[command(flatten)]
-        out: OutputArgs,
+        out: JsonArgs,
     },
     /// The Geislinger catalogue's dynamic stiffness and damping (thesis eqs 2.13–2.18, corrected ranges).
     #[command(after_help = "Example:\n  torvib catalogue data/bc_110_10_45.toml --omega-rad-s 50,200,690")]
@@ -304,9 +336,9 @@ pub enum Command {
     Coupling {
         /// Coupling parameter file (TOML); the bundled BC 110/10/45 when omitted.
         coupling: Option<PathBuf>,
-        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
+        /// Output options: `--json`, `--csv FILE`.
         #[command(flatten)]
-        out: OutputArgs,
+        out: TableArgs,
     },
     /// The virtual test rig: dynamic stiffness and damping of the physical model from hysteresis loops.
     #[command(
@@ -396,18 +428,18 @@ pub enum Command {
         /// Run only shard I of N (cases with index ≡ I mod N), e.g. `--shard 3/16`.
         #[arg(long)]
         shard: Option<String>,
-        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
+        /// Output options: `--json`, `--csv FILE`.
         #[command(flatten)]
-        output: OutputArgs,
+        output: TableArgs,
     },
     /// Merge the JSON outputs of `ice-sweep --shard` runs into the full table.
     #[command(after_help = "Example:\n  torvib ice-merge part0.json part1.json --csv sweep.csv")]
     IceMerge {
         /// Shard JSON files.
         files: Vec<PathBuf>,
-        /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
+        /// Output options: `--json`, `--csv FILE`.
         #[command(flatten)]
-        output: OutputArgs,
+        output: TableArgs,
     },
     /// Write the full report (HTML with inline SVG plots, and JSON) to a folder.
     #[command(after_help = "Example:\n  torvib report --out report")]
@@ -421,4 +453,73 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+}
+
+impl Command {
+    /// The input files the command reads and the output paths it writes, with the option that names each.
+    pub(crate) fn paths(&self) -> (Vec<&std::path::Path>, Vec<(&'static str, &std::path::Path, output::Kind)>) {
+        use output::Kind::{File, Folder};
+        let mut inputs: Vec<&std::path::Path> = Vec::new();
+        let mut outputs = Vec::new();
+        fn both<'a>(
+            outputs: &mut Vec<(&'static str, &'a std::path::Path, output::Kind)>,
+            option: &'static str,
+            path: &'a Option<PathBuf>,
+            kind: output::Kind,
+        ) {
+            if let Some(p) = path {
+                outputs.push((option, p.as_path(), kind));
+            }
+        }
+        let (input, out): (Option<&PathBuf>, Option<&OutputArgs>) = match self {
+            Command::Modes { model, out, .. }
+            | Command::Campbell { model, out, .. }
+            | Command::Margin { model, out }
+            | Command::Response { model, out, .. }
+            | Command::Forced { model, out, .. } => (model.as_ref(), Some(out)),
+            Command::Catalogue { coupling, out, .. } | Command::Rig { coupling, out, .. } => {
+                (coupling.as_ref(), Some(out))
+            }
+            Command::Calibrate { coupling, fit, out } => {
+                both(&mut outputs, "--write", &fit.write, File);
+                (coupling.as_ref(), Some(out))
+            }
+            Command::Ice { model, out, output, .. } => {
+                both(&mut outputs, "--out", out, Folder);
+                (model.as_ref(), Some(output))
+            }
+            Command::Coupling { coupling, out } => {
+                both(&mut outputs, "--csv", &out.csv, File);
+                (coupling.as_ref(), None)
+            }
+            Command::IceSweep { model, output, .. } => {
+                both(&mut outputs, "--csv", &output.csv, File);
+                (model.as_ref(), None)
+            }
+            Command::IceMerge { files, output } => {
+                both(&mut outputs, "--csv", &output.csv, File);
+                inputs.extend(files.iter().map(|f| f.as_path()));
+                (None, None)
+            }
+            Command::Studies { coupling, out, .. } => {
+                outputs.push(("--out", out.as_path(), Folder));
+                (coupling.as_ref(), None)
+            }
+            Command::Report { model, out, .. } => {
+                outputs.push(("--out", out.as_path(), Folder));
+                (model.as_ref(), None)
+            }
+            Command::Beam { .. } => (None, None),
+        };
+        if let Some(o) = out {
+            if let Some(p) = &o.csv {
+                outputs.push(("--csv", p.as_path(), File));
+            }
+            if let Some(p) = &o.plot {
+                outputs.push(("--plot", p.as_path(), File));
+            }
+        }
+        inputs.extend(input.map(|p| p.as_path()));
+        (inputs, outputs)
+    }
 }

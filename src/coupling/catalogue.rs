@@ -16,6 +16,13 @@
 
 use faer::c64;
 
+/// Range of ω/ω0 at which torvib evaluates a coupling's laws and runs its rig [-].
+///
+/// The catalogue states its laws up to about 2·ω0 and torvib extrapolates them to 20·ω0 (C_Tdyn grows linearly,
+/// κ is constant); beyond that they describe nothing. Below 1e-3·ω0 one rig cycle lasts over 6000/ω0 s and the
+/// catalogue's damping coefficient κ·C_Tdyn/ω grows without bound.
+pub const FREQUENCY_RATIO_RANGE: [f64; 2] = [1e-3, 20.0];
+
 /// Catalogue data of a Geislinger coupling.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CatalogueCoupling {

@@ -45,6 +45,16 @@ pub fn forced_response(asm: &Assembly, speeds: &[f64]) -> Result<ForcedResponse,
         }
     }
     harmonics.sort_by(f64::total_cmp);
+    let floor = asm.singular_frequency_floor();
+    if let Some(&s) = speeds.iter().find(|&&s| harmonics.first().is_some_and(|h| h * s < floor)) {
+        return Err(ComputeError::failed(
+            "forced response",
+            format!(
+                "at {s} rad/s the lowest excitation frequency is below {floor:.3e} rad/s, where the free train's \
+                 dynamic stiffness is singular (rigid-body mode)"
+            ),
+        ));
+    }
     let outputs: Vec<usize> = (0..asm.outputs.len())
         .filter(|&i| {
             let o = &asm.outputs[i];

@@ -51,6 +51,16 @@ pub fn transfer(
     outputs: &[&Output],
     frequency_hz: &[f64],
 ) -> Result<Vec<TransferFunction>, ComputeError> {
+    let floor = asm.singular_frequency_floor();
+    if let Some(&f) = frequency_hz.iter().find(|&&f| 2.0 * PI * f < floor) {
+        return Err(ComputeError::failed(
+            "transfer function",
+            format!(
+                "{f} Hz is below {:.3e} Hz, where the free train's dynamic stiffness is singular (rigid-body mode)",
+                floor / (2.0 * PI)
+            ),
+        ));
+    }
     let force = asm.unit_torque(input_node);
     let zbase = asm.dynamic_stiffness_base(speed);
     let proto = SparseLuComplex::new(&asm.pattern)?;

@@ -15,34 +15,34 @@ pub struct ModelFile {
     #[serde(default)]
     pub description: Option<String>,
     /// Rotating inertias (the nodes).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::tables")]
     pub inertia: Vec<InertiaEntry>,
     /// Lumped linear shafts.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::tables")]
     pub shaft: Vec<ShaftEntry>,
     /// Uniform distributed shafts (exact torsional modes plus residual compliance).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::tables")]
     pub distributed_shaft: Vec<DistributedShaftEntry>,
     /// Rigid gear meshes.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::tables")]
     pub gear: Vec<GearEntry>,
     /// Flexible couplings.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::tables")]
     pub coupling: Vec<CouplingEntry>,
     /// Operating speeds, blades, excitation orders.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::optional_table")]
     pub operating: Option<OperatingEntry>,
     /// Propeller (law and geometry).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::optional_table")]
     pub propeller: Option<PropellerEntry>,
     /// Harmonic torque excitations (engine orders).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::tables")]
     pub excitation: Vec<ExcitationEntry>,
     /// Engine with speed governor (time domain).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::optional_table")]
     pub engine: Option<EngineEntry>,
     /// Ice load of the rules (time domain).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::strict::optional_table")]
     pub ice: Option<crate::ice::IceParams>,
 }
 
@@ -153,8 +153,10 @@ pub struct GearEntry {
 }
 
 /// `[[coupling]]`: a flexible coupling, by kind.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+///
+/// Read through a flat table of every key (see the `Deserialize` impl) rather than serde's internally tagged
+/// enum, which buffers the table and loses the key path and line of an error inside it.
+#[derive(Debug, Clone)]
 pub enum CouplingEntry {
     /// Constant stiffness and viscous damping.
     Linear {
@@ -167,7 +169,6 @@ pub enum CouplingEntry {
         /// `stiffness` (required, > 0): torsional stiffness [N·m/rad].
         stiffness: f64,
         /// `damping` (≥ 0, default 0): viscous damping [N·m·s/rad].
-        #[serde(default)]
         damping: f64,
     },
     /// Geislinger catalogue data: C_Tdyn(ω) and κ(ω), thesis eqs 2.13–2.18 (corrected ranges).
@@ -190,13 +191,111 @@ pub enum CouplingEntry {
         outer_inertia: f64,
         /// `physical_model` (optional): path of the coupling parameter file of the hydraulic model used in the
         /// time domain (`torvib ice`), relative to the model file.
-        #[serde(default)]
         physical_model: Option<String>,
         /// `cells` (≥ 1, only with `physical_model`; default the parameter file's): number of cells of the
         /// physical model (its stiffness and nominal torque scale with it).
-        #[serde(default)]
         cells: Option<usize>,
     },
+}
+
+/// The keys of a `[[coupling]]` table of any kind, before the kind's own keys are checked.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CouplingTable {
+    kind: CouplingKind,
+    name: String,
+    from: String,
+    to: String,
+    #[serde(default)]
+    stiffness: Option<f64>,
+    #[serde(default)]
+    damping: Option<f64>,
+    #[serde(default)]
+    static_stiffness: Option<f64>,
+    #[serde(default)]
+    characteristic_frequency: Option<f64>,
+    #[serde(default)]
+    nominal_torque: Option<f64>,
+    #[serde(default)]
+    inner_inertia: Option<f64>,
+    #[serde(default)]
+    outer_inertia: Option<f64>,
+    #[serde(default)]
+    physical_model: Option<String>,
+    #[serde(default)]
+    cells: Option<usize>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum CouplingKind {
+    Linear,
+    Catalogue,
+}
+
+const LINEAR_KEYS: &[&str] = &["kind", "name", "from", "to", "stiffness", "damping"];
+const CATALOGUE_KEYS: &[&str] = &[
+    "kind",
+    "name",
+    "from",
+    "to",
+    "static_stiffness",
+    "characteristic_frequency",
+    "nominal_torque",
+    "inner_inertia",
+    "outer_inertia",
+    "physical_model",
+    "cells",
+];
+
+impl<'de> Deserialize<'de> for CouplingEntry {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let t = CouplingTable::deserialize(d)?;
+        // a key of the other kind is unknown for this one, in serde's words, so the message names it
+        let reject = |present: &[(&'static str, bool)], expected: &'static [&'static str]| {
+            present.iter().find(|(_, p)| *p).map_or(Ok(()), |(k, _)| Err(D::Error::unknown_field(k, expected)))
+        };
+        let need = |v: Option<f64>, key: &'static str| v.ok_or_else(|| D::Error::missing_field(key));
+        match t.kind {
+            CouplingKind::Linear => {
+                reject(
+                    &[
+                        ("static_stiffness", t.static_stiffness.is_some()),
+                        ("characteristic_frequency", t.characteristic_frequency.is_some()),
+                        ("nominal_torque", t.nominal_torque.is_some()),
+                        ("inner_inertia", t.inner_inertia.is_some()),
+                        ("outer_inertia", t.outer_inertia.is_some()),
+                        ("physical_model", t.physical_model.is_some()),
+                        ("cells", t.cells.is_some()),
+                    ],
+                    LINEAR_KEYS,
+                )?;
+                Ok(CouplingEntry::Linear {
+                    name: t.name,
+                    from: t.from,
+                    to: t.to,
+                    stiffness: need(t.stiffness, "stiffness")?,
+                    damping: t.damping.unwrap_or(0.0),
+                })
+            }
+            CouplingKind::Catalogue => {
+                reject(&[("stiffness", t.stiffness.is_some()), ("damping", t.damping.is_some())], CATALOGUE_KEYS)?;
+                Ok(CouplingEntry::Catalogue {
+                    name: t.name,
+                    from: t.from,
+                    to: t.to,
+                    static_stiffness: need(t.static_stiffness, "static_stiffness")?,
+                    characteristic_frequency: need(t.characteristic_frequency, "characteristic_frequency")?,
+                    nominal_torque: need(t.nominal_torque, "nominal_torque")?,
+                    inner_inertia: need(t.inner_inertia, "inner_inertia")?,
+                    outer_inertia: need(t.outer_inertia, "outer_inertia")?,
+                    physical_model: t.physical_model,
+                    cells: t.cells,
+                })
+            }
+        }
+    }
 }
 
 /// `[operating]`: the operating range and the excitation orders.

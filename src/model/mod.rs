@@ -5,7 +5,10 @@
 //! documented with its unit, default and an example in the README's "Model file reference".
 
 pub mod file;
+pub mod read;
+pub(crate) mod strict;
 mod validate;
+pub use validate::MAGNITUDE_RANGE;
 
 pub(crate) use validate::{structure_error, syntax_error};
 
@@ -194,8 +197,7 @@ impl Model {
     /// Read and validate a model file.
     pub fn from_file(path: &std::path::Path) -> Result<Model, InputError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| InputError::Read { file: file.clone(), reason: e.to_string() })?;
+        let text = read::read_text(path, read::MAX_MODEL_FILE_BYTES)?;
         Model::from_toml(&text, &file)
     }
 

@@ -69,6 +69,12 @@ pub(crate) fn structure_error(text: &str, source: &str, e: serde_path_to_error::
     InputError::key(source, key, message)
 }
 
+/// Magnitudes a model number may have [SI units]: positive quantities at least the first, every number at most
+/// the second in size. 60 decades hold every inertia, stiffness, length and time of a drive train with margin,
+/// and a product or quotient of a few such numbers (ω² = k/J, k², k·J) stays far from f64's overflow (1.8e308)
+/// and underflow, so an overflow ends at the input that would cause it (exit 2, naming the key).
+pub const MAGNITUDE_RANGE: (f64, f64) = (1e-30, 1e30);
+
 struct Validator<'a> {
     file: &'a str,
     /// Node name → index, filled once the nodes are read (lookups are O(1) for big models).
@@ -83,12 +89,40 @@ impl Validator<'_> {
     }
 
     fn finite(&self, key: &str, v: f64) -> R<f64> {
-        if v.is_finite() { Ok(v) } else { Err(self.err(key, format!("must be a finite number, got {v}"))) }
+        if !v.is_finite() {
+            return Err(self.err(key, format!("must be a finite number, got {v}")));
+        }
+        if v.abs() > MAGNITUDE_RANGE.1 {
+            return Err(self.err(
+                key,
+                format!(
+                    "{} is beyond ±{:e}: no drive-train quantity in SI units is that large, and the analyses' \
+                     products of it would overflow",
+                    crate::error::short(v),
+                    MAGNITUDE_RANGE.1
+                ),
+            ));
+        }
+        Ok(v)
     }
 
     fn positive(&self, key: &str, v: f64) -> R<f64> {
         self.finite(key, v)?;
-        if v > 0.0 { Ok(v) } else { Err(self.err(key, format!("must be > 0, got {v}"))) }
+        if v <= 0.0 {
+            return Err(self.err(key, format!("must be > 0, got {v}")));
+        }
+        if v < MAGNITUDE_RANGE.0 {
+            return Err(self.err(
+                key,
+                format!(
+                    "{} is below {:e}: no drive-train quantity in SI units is that small, and the analyses divide \
+                     by it",
+                    crate::error::short(v),
+                    MAGNITUDE_RANGE.0
+                ),
+            ));
+        }
+        Ok(v)
     }
 
     fn non_negative(&self, key: &str, v: f64) -> R<f64> {
@@ -103,6 +137,10 @@ impl Validator<'_> {
         }
         if t == GROUND {
             return Err(self.err(key, format!("`{GROUND}` is reserved for the fixed reference")));
+        }
+        if t.parse::<f64>().is_ok_and(|x| !x.is_finite()) {
+            // a name shown in a table must never read as a non-finite number (the output check looks for them)
+            return Err(self.err(key, format!("`{t}` reads as a non-finite number; choose another name")));
         }
         Ok(t.to_string())
     }
@@ -373,10 +411,35 @@ impl Validator<'_> {
         } else {
             let base = std::path::Path::new(self.file).parent().unwrap_or(std::path::Path::new("."));
             let full = base.join(path);
+            let folder = if base.as_os_str().is_empty() { "." } else { base.to_str().unwrap_or("?") };
+            let resolved = format!("`{path}` is resolved relative to the model file's folder `{folder}`");
             if !full.exists() {
-                return Err(self.err(key, format!("file `{}` does not exist", full.display())));
+                return Err(self.err(key, format!("{resolved}: `{}` does not exist", full.display())));
             }
-            HydraulicCoupling::from_file(&full)?
+            let same = |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize()) {
+                (Ok(a), Ok(b)) => a == b,
+                _ => false,
+            };
+            if same(&full, std::path::Path::new(self.file)) {
+                return Err(self.err(
+                    key,
+                    format!(
+                        "{resolved}: `{}` is this model file itself, not a coupling parameter file",
+                        full.display()
+                    ),
+                ));
+            }
+            if !full.is_file() {
+                return Err(self.err(key, format!("{resolved}: `{}` is not a regular file", full.display())));
+            }
+            HydraulicCoupling::from_file(&full).map_err(|e| match e {
+                // a model file given where a coupling parameter file belongs: say so rather than list its keys
+                InputError::Key { message, .. } if message.contains("unknown field `inertia`") => self.err(
+                    key,
+                    format!("{resolved}: `{}` is a model file, not a coupling parameter file", full.display()),
+                ),
+                e => e,
+            })?
         };
         let hc = match cells {
             Some(0) => return Err(self.err(key.replace("physical_model", "cells"), "must be ≥ 1, got 0")),

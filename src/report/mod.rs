@@ -1,6 +1,7 @@
 //! Output: text tables, JSON documents, CSV, SVG plots and the HTML report.
 
 pub mod coupling;
+pub mod finite;
 pub mod full;
 pub mod html;
 pub mod layout;

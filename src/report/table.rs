@@ -29,6 +29,16 @@ impl Table {
         self.rows.is_empty()
     }
 
+    /// The first cell that shows an infinite number (`inf`, `-inf` as [`num`] prints it), as (row, column
+    /// header). Names never read so: the model reader refuses names that parse as a non-finite number.
+    pub fn first_infinite_cell(&self) -> Option<(usize, String)> {
+        self.rows.iter().enumerate().find_map(|(i, r)| {
+            r.iter()
+                .position(|c| c.trim().parse::<f64>().is_ok_and(f64::is_infinite))
+                .map(|j| (i + 1, self.headers.get(j).cloned().unwrap_or_default()))
+        })
+    }
+
     /// Render with aligned columns (first column left-aligned, the others right-aligned).
     pub fn render(&self) -> String {
         let ncol = self.headers.len().max(self.rows.iter().map(|r| r.len()).max().unwrap_or(0));

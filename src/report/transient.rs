@@ -9,7 +9,6 @@ use crate::transient::linearised::LinearComparison;
 use crate::transient::sweep::SweepOutput;
 use crate::transient::{CouplingChoice, PeakRow, TransientOptions, TransientResult, run};
 use serde_json::{Value, json};
-use std::path::Path;
 
 /// The peak table over the ice window.
 pub fn peak_table(r: &TransientResult) -> Table {
@@ -542,21 +541,22 @@ pub fn with_cells(model: &Model, cells: usize) -> Model {
     m
 }
 
-/// Write the time series, peak tables, plots of thesis figs 5.4–5.18 and an HTML page into `dir`.
+/// The files of `ice --out`: the time series, peak tables, plots of thesis figs 5.4–5.18 and an HTML page, as
+/// (file name, content) pairs for the caller to write together.
 ///
 /// The figures compare the hydraulic model (coupling-M) with the linear reference (coupling-ref) at 12 cells
 /// (figs 5.4–5.10) and at 36 cells (figs 5.11–5.18), as the thesis does.
-pub fn write_outputs(
-    dir: &Path,
+pub fn outputs(
     model: &Model,
     r: &TransientResult,
     cmp: Option<&LinearComparison>,
     opts: &TransientOptions,
-) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("time_series.csv"), time_series_csv(r)).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("peaks.csv"), peak_table(r).to_csv()).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("ice_start.csv"), start_csv(r)).map_err(|e| e.to_string())?;
+) -> Result<Vec<(String, String)>, String> {
+    let mut files: Vec<(String, String)> = vec![
+        ("time_series.csv".to_string(), time_series_csv(r)),
+        ("peaks.csv".to_string(), peak_table(r).to_csv()),
+        ("ice_start.csv".to_string(), start_csv(r)),
+    ];
     let mut sections = vec![Section {
         title: "This run".into(),
         text: std::iter::once(r.coupling.clone()).chain(start_text(r)).collect(),
@@ -565,7 +565,7 @@ pub fn write_outputs(
     }];
     if let Some(c) = cmp {
         let svgs = comparison_svgs(r, c)?;
-        std::fs::write(dir.join("linear_comparison.csv"), comparison_table(c).to_csv()).map_err(|e| e.to_string())?;
+        files.push(("linear_comparison.csv".to_string(), comparison_table(c).to_csv()));
         sections.push(Section {
             title: "Linear versus nonlinear".into(),
             text: c.explanation.clone(),
@@ -588,13 +588,11 @@ pub fn write_outputs(
             &TransientOptions { coupling: CouplingChoice::Linear { reference_frequency: 43.0 }, ..opts.clone() },
         )
         .map_err(|e| e.to_string())?;
-        std::fs::write(dir.join(format!("time_series_{cells}_cells_hydraulic.csv")), time_series_csv(&hyd))
-            .map_err(|e| e.to_string())?;
-        std::fs::write(dir.join(format!("time_series_{cells}_cells_linear.csv")), time_series_csv(&lin))
-            .map_err(|e| e.to_string())?;
+        files.push((format!("time_series_{cells}_cells_hydraulic.csv"), time_series_csv(&hyd)));
+        files.push((format!("time_series_{cells}_cells_linear.csv"), time_series_csv(&lin)));
         let svgs = thesis_figures(&m, &hyd, &lin, cells)?;
         for (k, s) in svgs.iter().enumerate() {
-            std::fs::write(dir.join(format!("fig_{cells}_cells_{k:02}.svg")), s).map_err(|e| e.to_string())?;
+            files.push((format!("fig_{cells}_cells_{k:02}.svg"), s.clone()));
         }
         sections.push(Section {
             title: format!("{cells} cells (thesis figures {figs})"),
@@ -612,8 +610,8 @@ pub fn write_outputs(
         });
     }
     let html = page(&format!("torvib ice transient — {}", model.name), &format!("Model: {}", model.source), &sections);
-    std::fs::write(dir.join("index.html"), html).map_err(|e| e.to_string())?;
-    Ok(())
+    files.push(("index.html".to_string(), html));
+    Ok(files)
 }
 
 /// Thesis-style figures for one cell count: propeller torque, coupling twist, coupling torques, zooms on the

@@ -300,6 +300,25 @@ impl Assembly {
         }
     }
 
+    /// Lowest frequency at which the dynamic stiffness K − ω²M + iωC of this train is solved [rad/s]: 0 for a
+    /// grounded train, else 1e-6·max_i √(K_ii/M_ii).
+    ///
+    /// A free train's K is singular (its rigid-body mode), so at ω = 0 the solve has no meaning, and just above
+    /// it the condition number grows as (ω_max/ω)²: at this floor it is about 1e12, which still leaves four
+    /// significant digits of a double. Frequencies below it are excluded by the commands (with a note) and
+    /// refused by [`crate::linear::transfer`] and [`crate::linear::forced_response`].
+    pub fn singular_frequency_floor(&self) -> f64 {
+        if self.rigid_modes == 0 {
+            return 0.0;
+        }
+        let (k, _) = self.stiffness_damping(0.0, 0.0);
+        let top = (0..self.n())
+            .filter_map(|i| self.pattern.position(i, i).map(|p| k[p] / self.m[p]))
+            .filter(|r| r.is_finite())
+            .fold(0.0, f64::max);
+        1e-6 * top.sqrt()
+    }
+
     /// Number of DOFs.
     pub fn n(&self) -> usize {
         self.dofs.len()

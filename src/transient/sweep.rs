@@ -81,6 +81,9 @@ pub struct SweepOutput {
     pub total_cases: usize,
     /// Shard (index, count).
     pub shard: (usize, usize),
+    /// Fingerprint of the canonical model, the sweep's options and the torvib version ([`fingerprint`]); shards
+    /// merge only when theirs agree.
+    pub fingerprint: String,
     /// Rows of this shard, by case index.
     pub rows: Vec<SweepRow>,
 }
@@ -198,7 +201,33 @@ pub fn run_sweep(
         })
         .collect::<Result<Vec<_>, _>>()?;
     bar.finish_and_clear();
-    Ok(SweepOutput { model: model.name.clone(), total_cases: all.len(), shard, rows })
+    Ok(SweepOutput {
+        model: model.name.clone(),
+        total_cases: all.len(),
+        shard,
+        fingerprint: fingerprint(model, spec, base),
+        rows,
+    })
+}
+
+/// Fingerprint of a sweep: FNV-1a (64 bit) over the canonical form of the validated model, the sweep's options,
+/// the base transient options and the torvib version, as 16 hex digits.
+///
+/// The canonical form is the `Debug` text of the validated structures (every number in its shortest round-trip
+/// form, every list in file order), with the paths the model and its coupling files were read from left out: the
+/// same model read from another folder or machine gives the same fingerprint, while two models that merely share
+/// a name, or one model swept with other classes, cases, angles or couplings, do not.
+pub fn fingerprint(model: &Model, spec: &SweepSpec, base: &TransientOptions) -> String {
+    let mut canonical = model.clone();
+    canonical.source.clear();
+    for (_, c) in &mut canonical.physical_couplings {
+        c.source.clear();
+    }
+    let text = format!("torvib {}\n{canonical:?}\n{spec:?}\n{base:?}", env!("CARGO_PKG_VERSION"));
+    // FNV-1a 64: offset basis and prime from the FNV reference (Fowler, Noll, Vo; IETF draft-eastlake-fnv)
+    let hash =
+        text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3));
+    format!("{hash:016x}")
 }
 
 /// Merge shard outputs into the full table; fails if a case is missing or repeated, or the shards disagree.
@@ -207,10 +236,11 @@ pub fn merge(parts: &[SweepOutput]) -> Result<SweepOutput, String> {
     let total = first.total_cases;
     let mut rows: Vec<SweepRow> = Vec::with_capacity(total);
     for p in parts {
-        if p.total_cases != total || p.model != first.model {
+        if p.total_cases != total || p.model != first.model || p.fingerprint != first.fingerprint {
             return Err(format!(
-                "shard {}/{} belongs to another sweep ({} cases of `{}`)",
-                p.shard.0, p.shard.1, p.total_cases, p.model
+                "shard {}/{} belongs to another sweep ({} cases of `{}`, fingerprint {}; the first shard's: {} cases \
+                 of `{}`, fingerprint {}): another model, other sweep options or another torvib version",
+                p.shard.0, p.shard.1, p.total_cases, p.model, p.fingerprint, total, first.model, first.fingerprint
             ));
         }
         rows.extend(p.rows.iter().cloned());
@@ -224,5 +254,50 @@ pub fn merge(parts: &[SweepOutput]) -> Result<SweepOutput, String> {
     if rows.len() != total {
         return Err(format!("the shards hold {} of {total} cases", rows.len()));
     }
-    Ok(SweepOutput { model: first.model.clone(), total_cases: total, shard: (0, 1), rows })
+    Ok(SweepOutput {
+        model: first.model.clone(),
+        total_cases: total,
+        shard: (0, 1),
+        fingerprint: first.fingerprint.clone(),
+        rows,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::reference_model;
+
+    fn spec() -> SweepSpec {
+        SweepSpec {
+            classes: vec!["IA".parse().unwrap()],
+            cases: vec![1],
+            speed_factors: vec![1.0],
+            start_angles_deg: vec![0.0],
+            couplings: vec![CouplingChoice::Hydraulic],
+            random: 0,
+            seed: 1,
+        }
+    }
+
+    #[test]
+    fn the_fingerprint_ignores_where_the_model_was_read_from_and_sees_every_change_of_model_or_options() {
+        let base = TransientOptions::default();
+        let model = reference_model();
+        let fp = fingerprint(&model, &spec(), &base);
+        assert_eq!(fp.len(), 16);
+        let mut moved = model.clone();
+        moved.source = "/elsewhere/reference_drive_train.toml".into();
+        assert_eq!(fingerprint(&moved, &spec(), &base), fp, "the same model in another folder");
+        // the smallest change of one inertia (one unit in the last place) is another model
+        let mut changed = model.clone();
+        changed.nodes[0].inertia = f64::from_bits(changed.nodes[0].inertia.to_bits() + 1);
+        assert_ne!(fingerprint(&changed, &spec(), &base), fp);
+        let mut other = spec();
+        other.start_angles_deg = vec![15.0];
+        assert_ne!(fingerprint(&model, &other, &base), fp);
+        let mut other = spec();
+        other.seed = 2;
+        assert_ne!(fingerprint(&model, &other, &base), fp);
+    }
 }

@@ -213,17 +213,22 @@ pub struct CouplingFile {
     #[serde(default)]
     pub description: Option<String>,
     /// Catalogue data.
+    #[serde(deserialize_with = "crate::model::strict::table")]
     pub catalogue: CatalogueSection,
     /// Geometry.
+    #[serde(deserialize_with = "crate::model::strict::table")]
     pub geometry: GeometrySection,
     /// Spring.
+    #[serde(deserialize_with = "crate::model::strict::table")]
     pub spring: SpringSection,
     /// Oil.
+    #[serde(deserialize_with = "crate::model::strict::table")]
     pub oil: OilSection,
     /// Slit.
+    #[serde(deserialize_with = "crate::model::strict::table")]
     pub slit: SlitSection,
     /// Limiter.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::model::strict::table")]
     pub limiter: LimiterSection,
 }
 
@@ -296,8 +301,7 @@ impl HydraulicCoupling {
     /// Read and validate a coupling parameter file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, InputError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| InputError::Read { file: file.clone(), reason: e.to_string() })?;
+        let text = crate::model::read::read_text(path, crate::model::read::MAX_MODEL_FILE_BYTES)?;
         Self::from_toml(&text, &file)
     }
 
@@ -440,11 +444,21 @@ impl HydraulicCoupling {
 
 fn validate(raw: CouplingFile, source: &str) -> Result<HydraulicCoupling, InputError> {
     let err = |key: &str, msg: String| InputError::key(source, key, msg);
+    // the model files' magnitude bound: nothing computed from these numbers may overflow
+    let (lo, hi) = crate::model::MAGNITUDE_RANGE;
     let pos = |key: &str, v: f64| -> Result<f64, InputError> {
-        if v.is_finite() && v > 0.0 { Ok(v) } else { Err(err(key, format!("must be a finite number > 0, got {v}"))) }
+        if v.is_finite() && (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(err(key, format!("must be a finite number in {lo:e} … {hi:e}, got {v}")))
+        }
     };
     let nonneg = |key: &str, v: f64| -> Result<f64, InputError> {
-        if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(err(key, format!("must be a finite number ≥ 0, got {v}"))) }
+        if v.is_finite() && (0.0..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(err(key, format!("must be a finite number in 0 … {hi:e}, got {v}")))
+        }
     };
     let opt_pos = |key: &str, v: Option<f64>| -> Result<Option<f64>, InputError> { v.map(|x| pos(key, x)).transpose() };
     let c = &raw.catalogue;
