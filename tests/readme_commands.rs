@@ -94,7 +94,10 @@ fn readme_shell_commands_run_as_printed_and_print_the_excerpts() {
         }
         let mut last = String::new();
         for line in b.lines.iter().map(|l| l.trim()).filter(|l| !l.is_empty() && !l.starts_with('#')) {
-            if line.starts_with("cargo test") || line.starts_with("cargo bench") {
+            // the test and benchmark commands, also behind environment assignments (`PROPTEST_CASES=… cargo test`)
+            let bare: Vec<&str> =
+                line.split_whitespace().skip_while(|w| w.contains('=') && !w.starts_with('-')).collect();
+            if bare.starts_with(&["cargo", "test"]) || bare.starts_with(&["cargo", "bench"]) {
                 continue;
             }
             let cmd = match line.strip_prefix("cargo run --release --example ") {
