@@ -30,8 +30,6 @@
 //! * Thesis §6.2 (recommendation to include the varying cross-section), Table A.2.
 //! * Karnopp, Margolis, Rosenberg, *System Dynamics*, §10 (static flexibility of a free body).
 
-use std::sync::OnceLock;
-
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
@@ -263,43 +261,7 @@ impl BendingMoment {
     }
 }
 
-/// `order`-point Gauss–Legendre on [a, b] (orders 3 and 16 are tabulated once).
+/// `order`-point Gauss–Legendre on [a, b].
 fn gauss(a: f64, b: f64, order: usize, f: impl Fn(f64) -> f64) -> f64 {
-    let rule = rule(order);
-    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-    half * rule.iter().map(|&(x, w)| w * f(mid + half * x)).sum::<f64>()
-}
-
-fn rule(order: usize) -> &'static [(f64, f64)] {
-    static R3: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
-    static R16: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
-    match order {
-        3 => R3.get_or_init(|| legendre_rule(3)),
-        _ => R16.get_or_init(|| legendre_rule(ORDER)),
-    }
-}
-
-/// Nodes and weights of the n-point Gauss–Legendre rule on [−1, 1] (Newton on P_n).
-fn legendre_rule(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..50 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-17 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
+    crate::la::quadrature::integrate(f, a, b, order)
 }

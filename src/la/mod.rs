@@ -1,5 +1,5 @@
 //! Linear-algebra building blocks on top of faer: a shared sparsity pattern, sparse LU with symbolic reuse,
-//! dense helpers (balancing) and the eigensolvers used by the modal analysis.
+//! dense helpers (balancing), Gauss–Legendre quadrature and the eigensolvers used by the modal analysis.
 
 mod pattern;
 mod sparse_lu;
@@ -8,4 +8,5 @@ pub use pattern::Pattern;
 pub use sparse_lu::{SparseLuComplex, SparseLuReal};
 pub mod dense;
 pub mod qep;
+pub mod quadrature;
 pub mod sym_eigen;

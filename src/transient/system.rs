@@ -575,25 +575,11 @@ impl DriveTrain {
     }
 }
 
-/// ∫_{p̄}^{p} p'/(ε(p')·β_eff(p')) dp' by 16-point Gauss–Legendre on 8 panels \[Pa\].
+/// ∫_{p̄}^{p} p'/(ε(p')·β_eff(p')) dp' by 8-point Gauss–Legendre (degree 15) on 8 panels \[Pa\]: enough for
+/// this smooth integrand.
 fn oil_energy_integral(oil: &crate::coupling::hydraulic::Oil, p: f64) -> f64 {
     let f = |x: f64| x / (oil.density_ratio(x) * oil.effective_bulk_modulus(x));
-    let (a, b) = (oil.mean_pressure, p);
-    let panels = 8;
-    let h = (b - a) / panels as f64;
-    // 8-point Gauss–Legendre per panel (degree 15), enough for this smooth integrand
-    const X: [f64; 4] =
-        [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
-    const W: [f64; 4] =
-        [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
-    let mut s = 0.0;
-    for k in 0..panels {
-        let c = a + (k as f64 + 0.5) * h;
-        for i in 0..4 {
-            s += W[i] * (f(c - 0.5 * h * X[i]) + f(c + 0.5 * h * X[i]));
-        }
-    }
-    s * 0.5 * h
+    crate::la::quadrature::composite(f, oil.mean_pressure, p, 8, 8)
 }
 
 impl Rhs for DriveTrain {

@@ -43,6 +43,7 @@
 //! - `Arctan`: the thesis's regularisation Q = C_d A ((2/π)·a·arctan(sΔp) + bΔp) (eq 3.67), with a, s, b
 //!   fitted by least squares to the orifice law over |Δp| ≤ Δp_fit (the thesis fitted them by eye).
 
+use crate::la::quadrature;
 use serde::{Deserialize, Serialize};
 
 /// Oil properties and the chamber's mean state.
@@ -130,49 +131,15 @@ impl Oil {
 
     /// G(p) = ∫_{p̄}^{p} dp'/ε(p') \[Pa\], by 16-point Gauss–Legendre on sub-intervals (energy bookkeeping only).
     pub fn flow_potential(&self, p: f64) -> f64 {
-        integrate(|x| 1.0 / self.density_ratio(x), self.mean_pressure, p, 8)
+        quadrature::composite(|x| 1.0 / self.density_ratio(x), self.mean_pressure, p, 16, 8)
     }
 
     /// G(p_a) − G(p_b) = ∫_{p_b}^{p_a} dp/ε(p) \[Pa\] (one 16-point Gauss–Legendre panel: 1/ε is nearly linear in p
     /// away from the vapour pressure; two panels close to it).
     pub fn flow_potential_difference(&self, pa: f64, pb: f64) -> f64 {
         let near_vapour = pa.min(pb) < 10.0 * self.vapour_pressure + 0.1 * self.mean_pressure;
-        integrate(|x| 1.0 / self.density_ratio(x), pb, pa, if near_vapour { 8 } else { 1 })
+        quadrature::composite(|x| 1.0 / self.density_ratio(x), pb, pa, 16, if near_vapour { 8 } else { 1 })
     }
-}
-
-/// ∫_a^b f by composite 16-point Gauss–Legendre on `panels` panels (f is smooth away from p_v).
-fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
-    const X: [f64; 8] = [
-        0.095_012_509_837_637_44,
-        0.281_603_550_779_258_9,
-        0.458_016_777_657_227_4,
-        0.617_876_244_402_643_8,
-        0.755_404_408_355_003,
-        0.865_631_202_387_831_7,
-        0.944_575_023_073_232_6,
-        0.989_400_934_991_649_9,
-    ];
-    const W: [f64; 8] = [
-        0.189_450_610_455_068_5,
-        0.182_603_415_044_923_6,
-        0.169_156_519_395_002_5,
-        0.149_595_988_816_576_7,
-        0.124_628_971_255_533_9,
-        0.095_158_511_682_492_8,
-        0.062_253_523_938_647_9,
-        0.027_152_459_411_754_1,
-    ];
-    let h = (b - a) / panels as f64;
-    let mut s = 0.0;
-    for k in 0..panels {
-        let c = a + (k as f64 + 0.5) * h;
-        let r = 0.5 * h;
-        for i in 0..8 {
-            s += W[i] * (f(c - r * X[i]) + f(c + r * X[i]));
-        }
-    }
-    s * 0.5 * h
 }
 
 /// Which slit flow law.
