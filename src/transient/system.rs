@@ -533,11 +533,8 @@ impl DriveTrain {
         for d in 0..nd {
             e += 0.5 * self.mdiag[d] * x[nd + d] * x[nd + d];
         }
-        let mut kq = std::mem::take(&mut self.kq);
-        kq.iter_mut().for_each(|y| *y = 0.0);
-        self.asm.pattern.mul_add(&self.k, &x[..nd], &mut kq);
-        e += 0.5 * x[..nd].iter().zip(&kq).map(|(a, b)| a * b).sum::<f64>();
-        self.kq = kq;
+        // the assembly's strain energy: element by element from twists, the same K as `self.k` (built at ω = 0)
+        e += self.asm.strain_energy(0.0, &x[..nd]);
         if self.coupling.is_some() {
             let modelled = self.coupling.as_ref().map_or(0, |c| c.modelled);
             for k in 0..modelled {
