@@ -5,7 +5,6 @@ mod common;
 use common::{temp_file, torvib};
 use torvib::coupling::hydraulic::statics::{free_oil_stiffness, trapped_oil_stiffness};
 use torvib::model::{ElementKind, Model, reference_model};
-use torvib::report::transient::with_cells;
 use torvib::transient::sweep::{SweepSpec, merge, run_sweep};
 use torvib::transient::{CouplingChoice, TransientOptions, TransientResult, run};
 
@@ -114,7 +113,7 @@ fn linear_coupling_without_governor_reproduces_the_matrix_exponential_response()
 fn reference_run(coupling: CouplingChoice, cells: Option<usize>) -> (Model, TransientResult) {
     let base = reference_model();
     let model = match cells {
-        Some(n) => with_cells(&base, n),
+        Some(n) => base.with_cells(n),
         None => base,
     };
     let r = run(&model, &TransientOptions { coupling, ..TransientOptions::default() }).unwrap();
@@ -157,7 +156,7 @@ fn max_abs_in(r: &TransientResult, name: &str, window: [f64; 2]) -> f64 {
 /// Statics: the nominal engine torque over the 12-cell static stiffness exceeds the limiter's free twist.
 #[test]
 fn twelve_cells_reach_the_twist_limiter_under_the_mean_torque_before_full_power() {
-    let model = with_cells(&reference_model(), 12);
+    let model = reference_model().with_cells(12);
     let (i, h) = &model.physical_couplings[0];
     let ElementKind::CatalogueCoupling(cat) = &model.elements[*i].kind else { panic!("catalogue coupling") };
     let nominal = model.engine.as_ref().unwrap().nominal_torque;

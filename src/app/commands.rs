@@ -902,9 +902,8 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
         if n == 0 {
             return Err(InputError::argument("--cells", "must be ≥ 1").into());
         }
-        for (_, h) in &mut model.physical_couplings {
-            *h = h.with_cells(n);
-        }
+        // the catalogue data scale with the physical model: the linear comparison sees the same coupling
+        *model = model.with_cells(n);
     }
     let mut ice = None;
     if a.class.is_some() || a.case.is_some() {

@@ -247,6 +247,22 @@ impl Model {
         params.build(&rule, rated_rpm, z).map_err(|e| e.into_input_error(&self.source))
     }
 
+    /// The model with every physical coupling's cell count changed to `cells`: the hydraulic model and the
+    /// catalogue data of its element are scaled alike (stiffness and nominal torque ∝ cells), so the linear
+    /// coupling and the linear comparison see the same coupling as the time domain.
+    pub fn with_cells(&self, cells: usize) -> Model {
+        let mut m = self.clone();
+        for (i, h) in &mut m.physical_couplings {
+            let f = cells as f64 / h.cells as f64;
+            if let ElementKind::CatalogueCoupling(c) = &mut m.elements[*i].kind {
+                c.static_stiffness *= f;
+                c.nominal_torque *= f;
+            }
+            *h = h.with_cells(cells);
+        }
+        m
+    }
+
     /// Propeller node speed for a speed-node speed [rad/s].
     pub fn propeller_speed(&self, speed: f64) -> Option<f64> {
         self.propeller.as_ref().map(|p| speed * self.speed_ratios[p.node])

@@ -527,20 +527,6 @@ pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, St
     Ok(out)
 }
 
-/// The model with the coupling's cell count changed (physical model and catalogue data scaled alike).
-pub fn with_cells(model: &Model, cells: usize) -> Model {
-    let mut m = model.clone();
-    for (i, h) in &mut m.physical_couplings {
-        let f = cells as f64 / h.cells as f64;
-        if let ElementKind::CatalogueCoupling(c) = &mut m.elements[*i].kind {
-            c.static_stiffness *= f;
-            c.nominal_torque *= f;
-        }
-        *h = h.with_cells(cells);
-    }
-    m
-}
-
 /// The files of `ice --out`: the time series, peak tables, plots of thesis figs 5.4–5.18 and an HTML page, as
 /// (file name, content) pairs for the caller to write together.
 ///
@@ -576,7 +562,7 @@ pub fn outputs(
     // thesis figures: hydraulic (coupling-M) and linear (coupling-ref), 12 and 36 cells
     let cells_now = model.physical_couplings.first().map_or(36, |(_, h)| h.cells);
     for (cells, figs) in [(12usize, "5.4–5.10"), (36, "5.11–5.18")] {
-        let m = with_cells(model, cells);
+        let m = model.with_cells(cells);
         let hyd = if cells == cells_now && matches!(opts.coupling, CouplingChoice::Hydraulic) {
             r.clone()
         } else {
@@ -585,7 +571,12 @@ pub fn outputs(
         };
         let lin = run(
             &m,
-            &TransientOptions { coupling: CouplingChoice::Linear { reference_frequency: 43.0 }, ..opts.clone() },
+            &TransientOptions {
+                coupling: CouplingChoice::Linear {
+                    reference_frequency: crate::transient::COUPLING_REF_DAMPING_FREQUENCY,
+                },
+                ..opts.clone()
+            },
         )
         .map_err(|e| e.to_string())?;
         files.push((format!("time_series_{cells}_cells_hydraulic.csv"), time_series_csv(&hyd)));
