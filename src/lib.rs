@@ -6,6 +6,8 @@
 //!
 //! 1. **A model**: [`model::Model::from_toml`] or [`model::Model::from_file`] validates a drive-train file (every
 //!    key in the README's "Model file reference"); [`model::reference_model`] is the bundled synthetic ICE-1A vessel.
+//!    [`input`] reads every file format alike (regular files under a size limit, tables only where tables belong,
+//!    one-line errors naming the file, the key and the line).
 //! 2. **Assembly**: [`system::Assembly::new`] maps nodes, gears and the modal coordinates of distributed shafts
 //!    ([`shaft`], [`beam`]) to DOFs and builds M, C, K on one sparse pattern.
 //! 3. **Linear analyses** ([`linear`]): `modes`, `campbell`, `margin_check`, transfer functions and the forced
@@ -29,6 +31,7 @@
 pub mod beam;
 pub mod error;
 pub mod ice;
+pub mod input;
 pub mod la;
 pub mod solver;
 

@@ -96,9 +96,9 @@ fn load(path: &Option<PathBuf>) -> Result<Model, Error> {
 }
 
 /// A number option: finite, at least `min`, and within the model files' magnitude bound
-/// ([`crate::model::MAGNITUDE_RANGE`]) so that nothing computed from it overflows.
+/// ([`crate::input::MAGNITUDE_RANGE`]) so that nothing computed from it overflows.
 fn finite_arg(name: &str, v: f64, min: f64) -> Result<f64, Error> {
-    let max = crate::model::MAGNITUDE_RANGE.1;
+    let max = crate::input::MAGNITUDE_RANGE.1;
     if !v.is_finite() || v < min || v.abs() > max {
         return Err(InputError::argument(name, format!("must be a finite number in {min} … {max:e}, got {v}")).into());
     }
@@ -760,7 +760,7 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
     let mut files = Staged::default();
     if let Some(file) = &a.write {
         let original = match &path {
-            Some(p) => crate::model::read::read_text(p, crate::model::read::MAX_MODEL_FILE_BYTES)?,
+            Some(p) => crate::input::read::read_text(p, crate::input::read::MAX_MODEL_FILE_BYTES)?,
             None => hydraulic::BC_110_TOML.to_string(),
         };
         let command: Vec<String> = std::env::args().skip(1).collect();
@@ -1076,7 +1076,7 @@ fn ice_merge(files: &[PathBuf], out: &OutputArgs) -> Result<Outcome, Error> {
     let mut parts = Vec::new();
     for f in files {
         let file = f.display().to_string();
-        let text = crate::model::read::read_text(f, crate::model::read::MAX_SHARD_FILE_BYTES)?;
+        let text = crate::input::read::read_text(f, crate::input::read::MAX_SHARD_FILE_BYTES)?;
         let part: SweepOutput = serde_json::from_str(&text)
             .map_err(|e| InputError::key(&file, "(document)", format!("not an ice-sweep JSON output: {e}")))?;
         parts.push(part);

@@ -15,34 +15,34 @@ pub struct ModelFile {
     #[serde(default)]
     pub description: Option<String>,
     /// Rotating inertias (the nodes).
-    #[serde(default, deserialize_with = "super::strict::tables")]
+    #[serde(default, deserialize_with = "crate::input::strict::tables")]
     pub inertia: Vec<InertiaEntry>,
     /// Lumped linear shafts.
-    #[serde(default, deserialize_with = "super::strict::tables")]
+    #[serde(default, deserialize_with = "crate::input::strict::tables")]
     pub shaft: Vec<ShaftEntry>,
     /// Uniform distributed shafts (exact torsional modes plus residual compliance).
-    #[serde(default, deserialize_with = "super::strict::tables")]
+    #[serde(default, deserialize_with = "crate::input::strict::tables")]
     pub distributed_shaft: Vec<DistributedShaftEntry>,
     /// Rigid gear meshes.
-    #[serde(default, deserialize_with = "super::strict::tables")]
+    #[serde(default, deserialize_with = "crate::input::strict::tables")]
     pub gear: Vec<GearEntry>,
     /// Flexible couplings.
-    #[serde(default, deserialize_with = "super::strict::tables")]
+    #[serde(default, deserialize_with = "crate::input::strict::tables")]
     pub coupling: Vec<CouplingEntry>,
     /// Operating speeds, blades, excitation orders.
-    #[serde(default, deserialize_with = "super::strict::optional_table")]
+    #[serde(default, deserialize_with = "crate::input::strict::optional_table")]
     pub operating: Option<OperatingEntry>,
     /// Propeller (law and geometry).
-    #[serde(default, deserialize_with = "super::strict::optional_table")]
+    #[serde(default, deserialize_with = "crate::input::strict::optional_table")]
     pub propeller: Option<PropellerEntry>,
     /// Harmonic torque excitations (engine orders).
-    #[serde(default, deserialize_with = "super::strict::tables")]
+    #[serde(default, deserialize_with = "crate::input::strict::tables")]
     pub excitation: Vec<ExcitationEntry>,
     /// Engine with speed governor (time domain).
-    #[serde(default, deserialize_with = "super::strict::optional_table")]
+    #[serde(default, deserialize_with = "crate::input::strict::optional_table")]
     pub engine: Option<EngineEntry>,
     /// Ice load of the rules (time domain).
-    #[serde(default, deserialize_with = "super::strict::optional_table")]
+    #[serde(default, deserialize_with = "crate::input::strict::optional_table")]
     pub ice: Option<crate::ice::IceParams>,
 }
 

@@ -5,12 +5,9 @@
 //! documented with its unit, default and an example in the README's "Model file reference".
 
 pub mod file;
-pub mod read;
-pub(crate) mod strict;
 mod validate;
-pub use validate::MAGNITUDE_RANGE;
 
-pub(crate) use validate::{structure_error, syntax_error};
+pub use crate::input::{MAGNITUDE_RANGE, read};
 
 use crate::coupling::CatalogueCoupling;
 use crate::error::InputError;

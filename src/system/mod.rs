@@ -306,7 +306,7 @@ impl Assembly {
     /// A free train's K is singular (its rigid-body mode), so at ω = 0 the solve has no meaning, and just above
     /// it the condition number grows as (ω_max/ω)²: at this floor it is about 1e12, which still leaves four
     /// significant digits of a double. Frequencies below it are excluded by the commands (with a note) and
-    /// refused by [`crate::linear::transfer`] and [`crate::linear::forced_response`].
+    /// refused by [`crate::linear::transfer()`] and [`crate::linear::forced_response`].
     pub fn singular_frequency_floor(&self) -> f64 {
         if self.rigid_modes == 0 {
             return 0.0;

@@ -213,22 +213,22 @@ pub struct CouplingFile {
     #[serde(default)]
     pub description: Option<String>,
     /// Catalogue data.
-    #[serde(deserialize_with = "crate::model::strict::table")]
+    #[serde(deserialize_with = "crate::input::strict::table")]
     pub catalogue: CatalogueSection,
     /// Geometry.
-    #[serde(deserialize_with = "crate::model::strict::table")]
+    #[serde(deserialize_with = "crate::input::strict::table")]
     pub geometry: GeometrySection,
     /// Spring.
-    #[serde(deserialize_with = "crate::model::strict::table")]
+    #[serde(deserialize_with = "crate::input::strict::table")]
     pub spring: SpringSection,
     /// Oil.
-    #[serde(deserialize_with = "crate::model::strict::table")]
+    #[serde(deserialize_with = "crate::input::strict::table")]
     pub oil: OilSection,
     /// Slit.
-    #[serde(deserialize_with = "crate::model::strict::table")]
+    #[serde(deserialize_with = "crate::input::strict::table")]
     pub slit: SlitSection,
     /// Limiter.
-    #[serde(default, deserialize_with = "crate::model::strict::table")]
+    #[serde(default, deserialize_with = "crate::input::strict::table")]
     pub limiter: LimiterSection,
 }
 
@@ -301,7 +301,7 @@ impl HydraulicCoupling {
     /// Read and validate a coupling parameter file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, InputError> {
         let file = path.display().to_string();
-        let text = crate::model::read::read_text(path, crate::model::read::MAX_MODEL_FILE_BYTES)?;
+        let text = crate::input::read::read_text(path, crate::input::read::MAX_MODEL_FILE_BYTES)?;
         Self::from_toml(&text, &file)
     }
 
@@ -310,9 +310,9 @@ impl HydraulicCoupling {
         if text.lines().all(|l| l.trim().is_empty() || l.trim_start().starts_with('#')) {
             return Err(InputError::key(source, "name", "missing: the file is empty or only comments"));
         }
-        let de = toml::Deserializer::parse(text).map_err(|e| crate::model::syntax_error(text, source, &e))?;
+        let de = toml::Deserializer::parse(text).map_err(|e| crate::input::syntax_error(text, source, &e))?;
         let raw: CouplingFile =
-            serde_path_to_error::deserialize(de).map_err(|e| crate::model::structure_error(text, source, e))?;
+            serde_path_to_error::deserialize(de).map_err(|e| crate::input::structure_error(text, source, e))?;
         validate(raw, source)
     }
 
@@ -445,7 +445,7 @@ impl HydraulicCoupling {
 fn validate(raw: CouplingFile, source: &str) -> Result<HydraulicCoupling, InputError> {
     let err = |key: &str, msg: String| InputError::key(source, key, msg);
     // the model files' magnitude bound: nothing computed from these numbers may overflow
-    let (lo, hi) = crate::model::MAGNITUDE_RANGE;
+    let (lo, hi) = crate::input::MAGNITUDE_RANGE;
     let pos = |key: &str, v: f64| -> Result<f64, InputError> {
         if v.is_finite() && (lo..=hi).contains(&v) {
             Ok(v)

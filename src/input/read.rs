@@ -5,17 +5,17 @@ use crate::error::InputError;
 use std::io::Read;
 use std::path::Path;
 
-/// Largest model or coupling parameter file read [bytes]. A 100 000-node chain in the verbose `[[inertia]]`/
+/// Largest model or coupling parameter file read \[bytes\]. A 100 000-node chain in the verbose `[[inertia]]`/
 /// `[[shaft]]` form is about 20 MB; 64 MiB leaves room for comments and descriptions.
 pub const MAX_MODEL_FILE_BYTES: u64 = 64 << 20;
 
-/// Largest `ice-sweep` shard file read by `ice-merge` [bytes]: about 1 kB per case, so 256 MiB holds far more
+/// Largest `ice-sweep` shard file read by `ice-merge` \[bytes\]: about 1 kB per case, so 256 MiB holds far more
 /// cases than the sweep's own case limit.
 pub const MAX_SHARD_FILE_BYTES: u64 = 256 << 20;
 
 /// The text of a regular UTF-8 file of at most `limit` bytes.
 ///
-/// Input: `path`, and `limit` [bytes].
+/// Input: `path`, and `limit` \[bytes\].
 /// Output: the text, or [`InputError::Read`] naming the file and what it is (a directory, a device, too large,
 /// not UTF-8). The size is checked before reading and the read itself stops one byte past the limit, so a file
 /// that grows while it is read cannot exceed it either.
