@@ -10,7 +10,7 @@
 //! x_n$ (RADAU5's `CONT` array). $u$ interpolates the step to $O(h^{4})$ locally (stage order 3)
 //! and is also the predictor for the next step's Newton iteration.
 
-use super::radau5::{C1, C1M1, C1MC2, C2, C2M1};
+use super::tableau::{C1, C1M1, C1MC2, C2, C2M1};
 
 /// The cubic of the last step.
 #[derive(Debug, Clone)]

@@ -57,6 +57,7 @@ mod solution;
 mod sparsity;
 mod stats;
 mod system;
+mod tableau;
 
 pub use error::SolverError;
 pub use events::{Event, EventDirection, EventSpec};
