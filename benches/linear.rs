@@ -9,9 +9,9 @@ use std::hint::black_box;
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::Duration;
+use torvib::assembly::Assembly;
 use torvib::linear::{campbell, default_order_lines, frequency_grid, transfer};
 use torvib::model::{Model, reference_model, rpm_to_rad_s};
-use torvib::system::Assembly;
 
 /// A chain of n inertias (10–16 kg·m², absolute damping 0.5) joined by shafts (1.0–1.4 MN·m/rad, damping 20).
 fn chain_toml(n: usize) -> String {

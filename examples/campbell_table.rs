@@ -2,10 +2,10 @@
 //!
 //! Run: `cargo run --release --example campbell_table`
 
+use torvib::assembly::Assembly;
 use torvib::linear::{campbell, default_order_lines, margin_check};
 use torvib::model::{rad_s_to_rpm, reference_model, rpm_to_rad_s};
 use torvib::report::linear::{campbell_tables, margin_text};
-use torvib::system::Assembly;
 
 fn main() {
     // the bundled data/reference_drive_train.toml, as `torvib campbell` loads it without --model

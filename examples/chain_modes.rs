@@ -3,9 +3,9 @@
 //! Run: `cargo run --release --example chain_modes`
 
 use std::f64::consts::PI;
+use torvib::assembly::Assembly;
 use torvib::linear::{ModeOptions, Modes, modes};
 use torvib::model::Model;
-use torvib::system::Assembly;
 
 /// A free-free chain of inertias `j` [kg·m²] joined by shafts of stiffness `k` [N·m/rad], as model TOML.
 fn chain_toml(name: &str, j: &[f64], k: &[f64]) -> String {

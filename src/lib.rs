@@ -8,7 +8,7 @@
 //!    key in the README's "Model file reference"); [`model::reference_model`] is the bundled synthetic ICE-1A vessel.
 //!    [`input`] reads every file format alike (regular files under a size limit, tables only where tables belong,
 //!    one-line errors naming the file, the key and the line).
-//! 2. **Assembly**: [`system::Assembly::new`] maps nodes, gears and the modal coordinates of distributed shafts
+//! 2. **Assembly**: [`assembly::Assembly::new`] maps nodes, gears and the modal coordinates of distributed shafts
 //!    ([`shaft`], [`beam`]) to DOFs and builds M, C, K on one sparse pattern.
 //! 3. **Linear analyses** ([`linear`]): `modes`, `campbell`, `margin_check`, transfer functions and the forced
 //!    response, each returning a result struct with its residuals.
@@ -37,6 +37,7 @@ pub mod solver;
 
 pub use error::{ComputeError, Error, InputError};
 pub mod app;
+pub mod assembly;
 pub mod coupling;
 pub mod engine;
 pub mod linear;
@@ -45,5 +46,4 @@ pub mod propeller;
 pub mod report;
 pub mod rig;
 pub mod shaft;
-pub mod system;
 pub mod transient;

@@ -4,9 +4,9 @@ mod common;
 
 use common::{temp_file, torvib, two_inertia};
 use std::f64::consts::PI;
+use torvib::assembly::Assembly;
 use torvib::linear::{ModeOptions, OrderLine, campbell, margin_check, modes};
 use torvib::model::{Model, rpm_to_rad_s};
-use torvib::system::Assembly;
 
 fn asm(text: &str) -> Assembly {
     Assembly::new(&Model::from_toml(text, "test.toml").unwrap_or_else(|e| panic!("{e}")))

@@ -1,8 +1,8 @@
 //! Modal analysis against closed forms and published results.
 
+use torvib::assembly::Assembly;
 use torvib::linear::{ModeOptions, modes};
 use torvib::model::Model;
-use torvib::system::Assembly;
 
 fn model(text: &str) -> Model {
     Model::from_toml(text, "test.toml").unwrap_or_else(|e| panic!("{e}"))

@@ -17,9 +17,9 @@ use std::io::Read;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
+use torvib::assembly::Assembly;
 use torvib::linear::{ModeOptions, modes};
 use torvib::model::Model;
-use torvib::system::Assembly;
 
 /// Wall-clock bound of one run of the binary [s]: the fast commands end in well under a second.
 const TIME_BOUND: Duration = Duration::from_secs(60);

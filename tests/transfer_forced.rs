@@ -5,10 +5,10 @@ mod common;
 use common::two_inertia;
 use faer::c64;
 use std::f64::consts::PI;
+use torvib::assembly::Assembly;
 use torvib::coupling::CatalogueCoupling;
 use torvib::linear::{ModeOptions, forced_response, frequency_grid, modes, transfer};
 use torvib::model::{Model, rpm_to_rad_s};
-use torvib::system::Assembly;
 
 fn asm(text: &str) -> Assembly {
     Assembly::new(&Model::from_toml(text, "test.toml").unwrap_or_else(|e| panic!("{e}")))

@@ -2,6 +2,7 @@
 
 use super::output::Staged;
 use super::{CalibrateArgs, Cli, Command, IceArgs, OutputArgs, RigArgs};
+use crate::assembly::Assembly;
 use crate::coupling::hydraulic::{self, HydraulicCoupling};
 use crate::error::{Error, InputError};
 use crate::linear::{self, ModeOptions, OrderLine};
@@ -11,7 +12,6 @@ use crate::report::html::{Section, page};
 use crate::report::transient as rt;
 use crate::report::{Table, linear as rl, num, plot};
 use crate::rig::{self, RigOptions};
-use crate::system::Assembly;
 use crate::transient::TransientOptions;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};

@@ -4,9 +4,9 @@
 //! trial speed.
 
 use super::modes::{ModeOptions, UndampedMode, damped_modes, undamped_modes};
+use crate::assembly::Assembly;
 use crate::error::ComputeError;
 use crate::model::rad_s_to_rpm;
-use crate::system::Assembly;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 

@@ -5,9 +5,9 @@
 //! solution of Z(hΩ)·x = F. The vibratory torque of every element is reported per harmonic, and as the sum of
 //! the harmonic amplitudes (an upper bound of the peak vibratory torque, reached when the phases line up).
 
+use crate::assembly::{Assembly, OutputKind};
 use crate::error::ComputeError;
 use crate::la::SparseLuComplex;
-use crate::system::{Assembly, OutputKind};
 use faer::c64;
 use rayon::prelude::*;
 

@@ -11,8 +11,8 @@
 
 use super::campbell::{Crossing, OrderLine, campbell};
 use super::modes::{ModeOptions, undamped_modes};
+use crate::assembly::Assembly;
 use crate::error::{Error, InputError};
-use crate::system::Assembly;
 
 /// Relative tolerance on the edges of the widened range [-].
 pub const EDGE_TOLERANCE: f64 = 1e-9;

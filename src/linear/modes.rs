@@ -6,11 +6,11 @@
 //! iteration (the catalogue stiffness changes by at most 0.37·C_Tstat/ω0 per rad/s, a contraction) with the
 //! iteration count reported.
 
+use crate::assembly::Assembly;
 use crate::error::ComputeError;
 use crate::la::Pattern;
 use crate::la::qep::Qep;
 use crate::la::sym_eigen;
-use crate::system::Assembly;
 use faer::c64;
 
 /// Options of a modal analysis.

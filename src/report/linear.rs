@@ -2,9 +2,9 @@
 //! DESIGN.md; extra fields are added, none renamed.
 
 use super::table::{Table, num};
+use crate::assembly::Assembly;
 use crate::linear::{Campbell, ForcedResponse, Margin, Modes, TransferFunction};
 use crate::model::rad_s_to_rpm;
-use crate::system::Assembly;
 use serde::Serialize;
 use serde_json::{Value, json};
 

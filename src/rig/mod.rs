@@ -14,16 +14,16 @@
 pub mod amplitude;
 pub mod calibrate;
 pub mod calibrated_file;
+pub mod ode;
 pub mod studies;
-pub mod system;
 
 use crate::coupling::hydraulic::{CellModel, HydraulicCoupling, linear};
 use crate::error::ComputeError;
 use crate::solver::{Radau5, Radau5Options, SolverStats, Stop, Tolerance};
+pub use ode::{ChamberState, Contact, RigSystem};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::ops::ControlFlow;
-pub use system::{ChamberState, Contact, RigSystem};
 
 /// Options of a rig run.
 #[derive(Debug, Clone)]

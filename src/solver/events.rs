@@ -11,8 +11,8 @@ use roots::{Convergency, find_root_brent};
 
 use super::dense_output::DenseOutput;
 use super::error::SolverError;
+use super::problem::OdeSystem;
 use super::stats::SolverStats;
-use super::system::OdeSystem;
 
 /// Which sign changes of $g_k$ count as an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -6,8 +6,8 @@
 
 use super::error::SolverError;
 use super::options::UROUND;
+use super::problem::{OdeSystem, Rhs, check_finite};
 use super::sparsity::SparsityPattern;
-use super::system::{OdeSystem, Rhs, check_finite};
 
 /// A partition of the columns into groups that share no row (a colouring of the column
 /// intersection graph), found greedily in column order.

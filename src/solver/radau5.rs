@@ -46,9 +46,9 @@ use super::events::{Event, EventState};
 use super::jacobian::JacobianStore;
 use super::linear_solver::{IterationMatrices, Layout, Singular};
 use super::options::{Checked, LinearSolver, Radau5Options, UROUND};
+use super::problem::{MassMatrix, OdeSystem, check_finite};
 use super::sparsity::SparsityPattern;
 use super::stats::SolverStats;
-use super::system::{MassMatrix, OdeSystem, check_finite};
 
 mod driver;
 

@@ -4,9 +4,9 @@
 use super::error::SolverError;
 use super::events::Event;
 use super::options::Radau5Options;
+use super::problem::OdeSystem;
 use super::radau5::Radau5;
 use super::stats::SolverStats;
-use super::system::OdeSystem;
 
 /// What the last [`Radau5::step`] did.
 #[derive(Debug, Clone, PartialEq)]

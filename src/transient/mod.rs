@@ -2,18 +2,18 @@
 //! rules' ice sequence driven by the simulated propeller angle, and the response of every element, with the
 //! coupling as the physical hydraulic model or as the classic linear one.
 
+pub mod drive_train;
 pub mod linearised;
 pub mod settle;
 pub mod sweep;
-pub mod system;
 
+use crate::assembly::{Assembly, OutputKind, TorqueLaw};
 use crate::error::{ComputeError, Error, InputError};
 use crate::model::{ElementKind, End, Model};
 use crate::solver::{Radau5, Radau5Options, SolverStats, Stop, Tolerance};
-use crate::system::{Assembly, OutputKind, TorqueLaw};
+pub use drive_train::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
 pub use settle::Settling;
 use std::ops::ControlFlow;
-pub use system::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
 
 /// Damping frequency of the classic linear coupling, the thesis's coupling-ref (§5.1): the default of
 /// `torvib ice --coupling linear`, of the sweeps and of the report [rad/s].

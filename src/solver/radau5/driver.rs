@@ -7,8 +7,8 @@ use std::ops::ControlFlow;
 use super::Radau5;
 use crate::solver::error::SolverError;
 use crate::solver::events::{self, Event};
+use crate::solver::problem::OdeSystem;
 use crate::solver::solution::{Solution, StepOutcome, StepView, Stop};
-use crate::solver::system::OdeSystem;
 
 impl Radau5 {
     /// Takes one accepted step, not beyond `t_stop`, and locates events in it.

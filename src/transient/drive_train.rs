@@ -11,12 +11,12 @@
 //! reference DOF, x = R·x̃ (x_i = x̃_i + ρ_i·x̃_ref, ρ the rigid-body mode), and tolerances apply to twists.
 //! The mass matrix is diagonal, so the solver sees x̃' = R⁻¹·D⁻¹·f(R·x̃) with E = I.
 
+use crate::assembly::Assembly;
 use crate::coupling::hydraulic::{CellModel, HydraulicCoupling, SlitLaw};
 use crate::engine::Engine;
 use crate::ice::IceSequence;
 use crate::la::Pattern;
 use crate::solver::{EventDirection, EventSpec, OdeSystem, Rhs};
-use crate::system::Assembly;
 
 /// Number of energy integrals.
 pub const N_ENERGY: usize = 7;
@@ -224,10 +224,10 @@ impl DriveTrain {
         let mut rho = vec![0.0; self.n()];
         for (d, dof) in self.asm.dofs.iter().enumerate() {
             let r = match dof {
-                crate::system::Dof::Node { node } => {
+                crate::assembly::Dof::Node { node } => {
                     model.speed_ratios[*node] / model.speed_ratios[ref_node] * ref_scale
                 }
-                crate::system::Dof::ShaftMode { element, mode } => {
+                crate::assembly::Dof::ShaftMode { element, mode } => {
                     if *mode == 0 {
                         match model.elements[*element].from {
                             crate::model::End::Node(i) => {
