@@ -26,14 +26,42 @@ pub struct Propeller {
     pub geometry: PropellerGeometry,
 }
 
+/// The propeller law: absorbed torque Q = k·ω·|ω| for law coefficient `k` [N·m·s²/rad²] at propeller speed
+/// `omega` [rad/s], in [N·m]. Written once, for the linear core ([`Propeller::torque`]) and the time domain
+/// (which picks the open-water or the bollard coefficient).
+pub fn law_torque(k: f64, omega: f64) -> f64 {
+    k * omega * omega.abs()
+}
+
+/// The propeller law's linearised damping dQ/dω = 2k|ω| [N·m·s/rad] (see [`law_torque`]).
+pub fn law_damping(k: f64, omega: f64) -> f64 {
+    2.0 * k * omega.abs()
+}
+
 impl Propeller {
-    /// Absorbed torque Q = k·ω·|ω| at propeller speed ω [N·m].
+    /// Absorbed torque Q = k·ω·|ω| at propeller speed ω (open water) [N·m].
     pub fn torque(&self, omega: f64) -> f64 {
-        self.law_coefficient * omega * omega.abs()
+        law_torque(self.law_coefficient, omega)
     }
 
-    /// Linearised damping dQ/dω = 2k|ω| at propeller speed ω [N·m·s/rad].
+    /// Linearised damping dQ/dω = 2k|ω| at propeller speed ω (open water) [N·m·s/rad].
     pub fn damping(&self, omega: f64) -> f64 {
-        2.0 * self.law_coefficient * omega.abs()
+        law_damping(self.law_coefficient, omega)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_linearised_damping_is_the_derivative_of_the_law() {
+        for w in [-20.0, -1.0, 0.5, 15.7] {
+            let (k, h) = (2.3e3, 1e-6 * f64::abs(w));
+            let fd = (law_torque(k, w + h) - law_torque(k, w - h)) / (2.0 * h);
+            assert!((fd - law_damping(k, w)).abs() <= 1e-8 * law_damping(k, w), "ω = {w}");
+        }
+        // the law opposes the rotation in both directions
+        assert_eq!(law_torque(2.0, -3.0), -18.0);
     }
 }

@@ -385,7 +385,7 @@ impl DriveTrain {
     pub fn propeller_torques(&self, x: &[f64]) -> (f64, f64) {
         let Some(p) = &self.propeller else { return (0.0, 0.0) };
         let (th, w) = self.node_motion(x, p.dof);
-        let law = p.law * w * w.abs();
+        let law = crate::propeller::law_torque(p.law, w);
         let ice = match (&p.ice, p.ice_started) {
             (Some(seq), true) => seq.torque_at_propeller_angle(th),
             _ => 0.0,
