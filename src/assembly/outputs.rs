@@ -89,11 +89,26 @@ impl Output {
 
     /// Output of a real DOF vector at a static state (ω = 0; damping plays no part).
     pub fn static_value(&self, q: &[f64]) -> f64 {
-        let s: f64 = self.terms.iter().map(|&(d, c)| q[d] * c).sum();
+        self.law_value(self.combination(q), 0.0)
+    }
+
+    /// Output of a time-domain state with DOF angles `q` and DOF speeds `qdot`: the combination, its rate, or
+    /// the element torque k·φ + c·φ̇ (a catalogue coupling with its static stiffness, as the linear time domain
+    /// models it).
+    pub fn time_value(&self, q: &[f64], qdot: &[f64]) -> f64 {
+        self.law_value(self.combination(q), self.combination(qdot))
+    }
+
+    fn combination(&self, q: &[f64]) -> f64 {
+        self.terms.iter().map(|&(d, c)| q[d] * c).sum()
+    }
+
+    /// The real torque law of a combination `s` and its rate `r`: the one place it is written.
+    fn law_value(&self, s: f64, r: f64) -> f64 {
         match &self.law {
             TorqueLaw::Direct => s,
-            TorqueLaw::Rate => 0.0,
-            TorqueLaw::Spring { stiffness, .. } => stiffness * s,
+            TorqueLaw::Rate => r,
+            TorqueLaw::Spring { stiffness, damping } => stiffness * s + damping * r,
             TorqueLaw::Catalogue(cat) => cat.static_stiffness * s,
         }
     }

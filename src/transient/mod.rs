@@ -7,7 +7,7 @@ pub mod linearised;
 pub mod settle;
 pub mod sweep;
 
-use crate::assembly::{Assembly, OutputKind, TorqueLaw};
+use crate::assembly::{Assembly, OutputKind};
 use crate::error::{ComputeError, Error, InputError};
 use crate::model::{ElementKind, End, Model};
 use crate::solver::{Radau5, Radau5Options, SolverStats, Stop, Tolerance};
@@ -357,13 +357,7 @@ fn channel_values(dt: &mut DriveTrain, t: f64, x: &[f64]) -> Vec<f64> {
         {
             continue;
         }
-        let s: f64 = o.terms.iter().map(|&(d, c)| x[d] * c).sum();
-        let r: f64 = o.terms.iter().map(|&(d, c)| x[nd + d] * c).sum();
-        out.push(match &o.law {
-            TorqueLaw::Direct | TorqueLaw::Rate => s,
-            TorqueLaw::Spring { stiffness, damping } => stiffness * s + damping * r,
-            TorqueLaw::Catalogue(c) => c.static_stiffness * s,
-        });
+        out.push(o.time_value(&x[..nd], &x[nd..2 * nd]));
     }
     // Element twists θ_from − θ_to (the physical coupling reports its own below).
     for e in &model.elements {
