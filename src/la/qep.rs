@@ -90,14 +90,49 @@ impl Qep<'_> {
         let mut polished = Vec::with_capacity(out.len());
         for (l, x, z) in out {
             if z {
+                let x = self.polish_zero(&mut lu, sigma, x);
                 let residual = self.residual(l, &x);
-                let nx = normc(&x);
-                polished.push(QepPair { value: l, vector: x.iter().map(|v| v / nx).collect(), residual });
+                polished.push(QepPair { value: l, vector: x, residual });
             } else {
                 polished.push(self.polish(&mut lu, l, x)?);
             }
         }
         Ok(polished)
+    }
+
+    /// A rigid-body (λ = 0) vector, unit 2-norm, cleaned by inverse iteration with K + τM, τ = 10⁻³σ².
+    ///
+    /// Why: the first-order form leaves K·x at its own rounding, which with end inertias of 1e-6 kg·m² on a
+    /// stiff shaft sits at the residual tolerance; Q(λ) is not usable at λ = 0 (K is singular). K + τM keeps
+    /// the rigid-body direction and damps every flexible one by τ/(ω_j² + τ) ≤ 10⁻³/(1/16) per step (σ is a
+    /// quarter of the first flexible frequency). A failed factorisation keeps the vector as it came.
+    fn polish_zero(&self, lu: &mut SparseLuComplex, sigma: f64, x: Vec<c64>) -> Vec<c64> {
+        let normalise = |x: Vec<c64>| {
+            let nx = normc(&x);
+            x.into_iter().map(|v| v / nx).collect::<Vec<c64>>()
+        };
+        let tau = 1e-3 * sigma * sigma;
+        let values: Vec<c64> = self.k.iter().zip(self.m).map(|(k, m)| c64::new(k + tau * m, 0.0)).collect();
+        if lu.factor(&values).is_err() {
+            return normalise(x);
+        }
+        let mut best = normalise(x);
+        let mut best_residual = self.residual(c64::new(0.0, 0.0), &best);
+        let mut current = best.clone();
+        for _ in 0..4 {
+            let mut z = vec![c64::new(0.0, 0.0); current.len()];
+            self.pattern.mul_add(&self.m.iter().map(|&v| c64::new(v, 0.0)).collect::<Vec<c64>>(), &current, &mut z);
+            if lu.solve_in_place(&mut z).is_err() {
+                break;
+            }
+            current = normalise(z);
+            let r = self.residual(c64::new(0.0, 0.0), &current);
+            if r < best_residual {
+                best_residual = r;
+                best = current.clone();
+            }
+        }
+        best
     }
 
     /// All eigenvalues by the dense shift-inverted first-order form.

@@ -1,16 +1,31 @@
 //! Lowest eigenpairs of the symmetric pencil K·x = λ·M·x (K positive semi-definite, M positive definite).
 //!
 //! Both paths work on the shift-inverted operator (K + σM)⁻¹M, σ > 0, whose largest eigenvalues
-//! μ = 1/(λ + σ) are the lowest λ — including rigid-body modes (λ = 0), with no singular factorisation:
-//! - dense (n ≤ [`DENSE_LIMIT`]): Cholesky K + σM = LLᵀ, then the symmetric eigenproblem of L⁻¹ M L⁻ᵀ;
-//! - sparse: Lanczos with full M-reorthogonalisation on the sparse LU of K + σM, extended until the wanted
-//!   Ritz pairs converge.
+//! μ = 1/(λ + σ) are the lowest λ — including rigid-body modes (λ = 0), with no singular factorisation, after a
+//! symmetric diagonal scaling by M (unit inertia on every DOF):
+//! - dense (n ≤ [`DENSE_LIMIT`]): Cholesky K + σM = LLᵀ, then the symmetric eigenproblem of L⁻¹ M L⁻ᵀ; pairs
+//!   far above σ come from the standard form of the Cholesky of M instead;
+//! - sparse: Lanczos with full M-reorthogonalisation on the sparse Cholesky of K + σM, extended until the
+//!   wanted Ritz pairs converge.
+//!
+//! σ is a fifth of the lowest non-zero eigenvalue, estimated by short Lanczos probes (the scale of the
+//! spectrum, not of one DOF's k_ii/m_ii). Every flexible pair is then refined by Newton steps on the pencil
+//! whose residual is built from the caller's element forces ([`Elementwise`]): the assembled K is rounded
+//! (k_ii = Σ k_e), which with stiffnesses over many decades moves the softest eigenvalues by up to 1e-2
+//! relative; the refined ones keep the elements' relative accuracy.
 //!
 //! Every returned pair is M-normalised, its eigenvalue is the Rayleigh quotient of its vector, and its relative
-//! residual ‖Kx − λMx‖/(‖K‖_F‖x‖) is returned with it.
+//! residual ‖Kx − λMx‖₂/(‖K‖_F‖x‖₂) is returned with it. That definition is kept on purpose: it does not change
+//! when K or M is scaled (units), it is never below the standard normwise backward error
+//! ‖Kx − λMx‖/((‖K‖ + |λ|‖M‖)‖x‖) (so it is the stricter of the two when |λ|‖M‖ ≫ ‖K‖, as with a 10⁹ kg·m² end
+//! mass), and its rounding floor stays at a few ε for any spread: the residual's own rounding is ε(|K||x| +
+//! |λ||M||x|) ≤ 2ε|K||x| entry by entry for an eigenvector, and ‖|K||x|‖ ≤ ‖K‖_F‖x‖.
 //!
-//! References: Parlett, *The Symmetric Eigenvalue Problem* (1998), ch. 13; Ericsson & Ruhe (1980), "The
-//! spectral transformation Lanczos method", Math. Comp. 35.
+//! References: Parlett, *The Symmetric Eigenvalue Problem* (1998), ch. 4 (Rayleigh-quotient iteration) and
+//! 13; Olsen, Jørgensen & Simons (1990), Chem. Phys. Lett. 169 (the correction step); Sleijpen & van der Vorst
+//! (1996), "A Jacobi–Davidson iteration method", SIAM J. Matrix Anal. Appl. 17; Ericsson & Ruhe (1980), "The
+//! spectral transformation Lanczos method", Math. Comp. 35; Higham & Higham (1998), "Structured backward error
+//! and condition of generalized eigenvalue problems", SIAM J. Matrix Anal. Appl. 20.
 
 use super::{Pattern, SparseLuReal, dense};
 use crate::error::ComputeError;
@@ -21,6 +36,17 @@ pub const DENSE_LIMIT: usize = 400;
 
 /// xᵀKx/2 of a vector, computed without cancellation by the caller (element by element) \[J\].
 pub type Energy<'a> = dyn Fn(&[f64]) -> f64 + 'a;
+
+/// K·x of a vector, summed element by element by the caller (no rounding of k_ii = Σ k_e) [N·m].
+pub type Apply<'a> = dyn Fn(&[f64]) -> Vec<f64> + 'a;
+
+/// K as the caller's elements see it: what the assembled values lose to rounding is kept here.
+pub struct Elementwise<'a> {
+    /// ½xᵀKx \[J\].
+    pub energy: &'a Energy<'a>,
+    /// K·x [N·m].
+    pub apply: &'a Apply<'a>,
+}
 
 /// An eigenpair of K·x = λ·M·x.
 #[derive(Debug, Clone)]
@@ -33,56 +59,243 @@ pub struct SymPair {
     pub residual: f64,
 }
 
+/// Rigid-body pairs are refined only above this relative residual, and a refined pair may end anywhere below
+/// it: 1 % of the modal analysis' default tolerance (1e-10), so that results do not sit at its edge [-].
+pub const REFINE_ABOVE: f64 = 1e-12;
+
 /// The `count` lowest eigenpairs (all of them when `count ≥ n`), ascending.
 ///
-/// `k`, `m` are values on `pattern`. `energy` computes xᵀKx without cancellation if available (element by
-/// element); otherwise the plain quadratic form is used.
+/// `k`, `m` are values on `pattern`. `elements` computes xᵀKx and Kx element by element if available: the
+/// eigenvalues (Rayleigh quotients), the residuals and the refinement then use it, and the low modes keep the
+/// elements' relative accuracy; otherwise the assembled values are used.
 pub fn lowest(
     pattern: &Pattern,
     k: &[f64],
     m: &[f64],
     count: usize,
-    energy: Option<&Energy<'_>>,
+    elements: Option<&Elementwise<'_>>,
 ) -> Result<Vec<SymPair>, ComputeError> {
     let n = pattern.n();
     let count = count.min(n);
     if count == 0 {
         return Ok(Vec::new());
     }
-    let sigma = shift(pattern, k, m);
-    let mut pairs = if n <= DENSE_LIMIT {
-        dense_lowest(pattern, k, m, sigma, count)?
+    // Symmetric diagonal scaling by M (K_s = DKD, M_s = DMD, D = diag(m_ii)^-1/2, x = Dy): the same eigenvalues,
+    // but every DOF gets unit inertia, so the LU's pivoting compares like with like, a random start vector has
+    // M-weight on light and heavy DOFs alike, and the orthogonalisations are not dominated by the heaviest.
+    let d = inverse_sqrt_diagonal(pattern, m);
+    let (ks, ms) = (scale(pattern, k, &d), scale(pattern, m, &d));
+    let sigma = spectral_shift(pattern, &ks, &ms, count)?;
+    let scaled = if n <= DENSE_LIMIT {
+        dense_lowest(pattern, &ks, &ms, sigma, count)?
     } else {
-        // The convergence of shift-invert Lanczos depends on σ: far above the wanted eigenvalues their images
-        // μ = 1/(λ + σ) crowd together. A short probe run estimates the lowest non-zero eigenvalue and σ is
-        // moved to a fraction of it.
-        let probe = lanczos_lowest(pattern, k, m, sigma, count.min(4), Some(40))?;
-        let first = probe.iter().map(|p| p.value).filter(|&v| v > 1e-6 * sigma).fold(f64::INFINITY, f64::min);
-        let sigma = if first.is_finite() && 0.2 * first < sigma { 0.2 * first } else { sigma };
-        lanczos_lowest(pattern, k, m, sigma, count, None)?
+        lanczos_lowest(pattern, &ks, &ms, sigma, count, None)?.into_iter().map(|p| p.vector).collect()
     };
-    let knorm = pattern.frobenius(k).max(f64::MIN_POSITIVE);
-    for p in &mut pairs {
-        let mx = matvec(pattern, m, &p.vector);
-        let xmx: f64 = dot(&p.vector, &mx);
-        let s = 1.0 / xmx.sqrt();
-        p.vector.iter_mut().for_each(|v| *v *= s);
-        let xkx = match energy {
-            Some(f) => 2.0 * f(&p.vector),
-            None => dot(&p.vector, &matvec(pattern, k, &p.vector)),
-        };
-        p.value = xkx.max(0.0);
-        let kx = matvec(pattern, k, &p.vector);
-        let mx = matvec(pattern, m, &p.vector);
-        let r: f64 = kx.iter().zip(&mx).map(|(a, b)| (a - p.value * b).powi(2)).sum::<f64>().sqrt();
-        p.residual = r / (knorm * norm(&p.vector));
-    }
+    let vectors: Vec<Vec<f64>> =
+        scaled.into_iter().map(|y| y.iter().zip(&d).map(|(yi, di)| yi * di).collect()).collect();
+    let pencil = Pencil { pattern, k, m, elements, knorm: pattern.frobenius(k).max(f64::MIN_POSITIVE) };
+    let mut pairs: Vec<SymPair> = vectors.into_iter().map(|x| pencil.pair(x)).collect();
+    pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
+    pencil.refine(&mut pairs, sigma)?;
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
     Ok(pairs)
 }
 
-/// σ: a positive shift of the order of the softest DOF's k_ii/m_ii, small enough to sit low in the spectrum.
-fn shift(pattern: &Pattern, k: &[f64], m: &[f64]) -> f64 {
+/// K, M and what is needed to turn a vector into a checked pair.
+struct Pencil<'a, 'e> {
+    pattern: &'a Pattern,
+    k: &'a [f64],
+    m: &'a [f64],
+    elements: Option<&'a Elementwise<'e>>,
+    /// ‖K‖_F [N·m/rad].
+    knorm: f64,
+}
+
+impl Pencil<'_, '_> {
+    /// The pair of vector `x`: M-normalised, its eigenvalue the Rayleigh quotient (from the element energies when
+    /// available: it is then accurate to the square of the vector's error even when xᵀKx is much smaller than
+    /// |x|ᵀ|K||x|), and its relative residual.
+    fn pair(&self, mut x: Vec<f64>) -> SymPair {
+        let mx = matvec(self.pattern, self.m, &x);
+        let s = 1.0 / dot(&x, &mx).sqrt();
+        x.iter_mut().for_each(|v| *v *= s);
+        let xkx = match self.elements {
+            Some(e) => 2.0 * (e.energy)(&x),
+            None => dot(&x, &matvec(self.pattern, self.k, &x)),
+        };
+        let value = xkx.max(0.0);
+        let r = self.residual_vector(value, &x);
+        SymPair { value, residual: norm(&r) / (self.knorm * norm(&x)), vector: x }
+    }
+
+    /// K·x, element by element when the caller provides it.
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        match self.elements {
+            Some(e) => (e.apply)(x),
+            None => matvec(self.pattern, self.k, x),
+        }
+    }
+
+    /// Kx − λMx.
+    fn residual_vector(&self, value: f64, x: &[f64]) -> Vec<f64> {
+        let kx = self.apply(x);
+        let mx = matvec(self.pattern, self.m, x);
+        kx.iter().zip(&mx).map(|(a, b)| a - value * b).collect()
+    }
+
+    /// Newton refinement (Olsen's correction, the Jacobi–Davidson correction equation solved with the LU of the
+    /// assembled K − λM) of every flexible pair, and of rigid-body pairs above [`REFINE_ABOVE`].
+    ///
+    /// Why: the assembled K is rounded (k_ii = Σ k_e to ε·max k_e), and with stiffnesses over many decades its
+    /// lowest eigenvalues can differ from the elements' by 1e-2 relative although every normwise residual is
+    /// at rounding level. The correction t ⊥_M x solves (K − λM)t = −r approximately with the assembled LU,
+    /// but r = Kx − λMx is built from element forces: the fixed point is the elements' eigenpair, reached
+    /// linearly at the rate of the assembled matrix's relative error (≪ 1 for separated eigenvalues). With an
+    /// exact LU the step is one Rayleigh-quotient iteration, so it also repairs pairs that the shift-inverted
+    /// solves left above the tolerance (their residual is bounded by the LU's backward error, ≤ 2ε|K||x|
+    /// entry by entry, whatever the spread).
+    ///
+    /// Guards: a refined pair must keep most of its M-weight along its starting vector (no drift onto a
+    /// neighbour), is M-orthogonalised against the lower, already refined pairs of its cluster (and, when it
+    /// misses the tolerance, the rigid-body-like ones), stops when the correction grows (no convergence), and
+    /// replaces the start only if its residual is not worse.
+    fn refine(&self, pairs: &mut [SymPair], sigma: f64) -> Result<(), ComputeError> {
+        let mut lu = SparseLuReal::new(self.pattern)?;
+        for i in 0..pairs.len() {
+            let rigid = pairs[i].value <= 1e-8 * sigma;
+            if rigid && pairs[i].residual <= REFINE_ABOVE {
+                continue;
+            }
+            // M-orthogonal to the lower pairs of its cluster (nearly equal eigenvalues), so that a cluster does not
+            // collapse onto one vector; a pair that misses the tolerance also to the rigid-body-like ones below it,
+            // so that the correction cannot pull a soft mode onto the rigid-body mode. Not to all lower pairs: their
+            // own small errors would leak into this one.
+            let deflate: Vec<usize> = (0..i)
+                .filter(|&j| {
+                    let (vi, vj) = (pairs[i].value, pairs[j].value);
+                    (vj - vi).abs() <= 1e-3 * vi.abs().max(vj.abs()).max(sigma)
+                        || (pairs[i].residual > REFINE_ABOVE && vj <= 1e-8 * vi)
+                })
+                .collect();
+            // the correction's M-norm at a pair measures that pair's error (x is M-normalised): keep the pair
+            // with the shortest one, which also survives an iteration that wanders off before it stops
+            let mut current = pairs[i].clone();
+            let mut best = (pairs[i].clone(), f64::INFINITY);
+            // linear convergence at the assembled matrix's relative error: a few dozen steps at the very worst
+            for _ in 0..60 {
+                let Some(t) = self.correction(&mut lu, &current, sigma) else { break };
+                let step = dot(&t, &matvec(self.pattern, self.m, &t)).sqrt();
+                if step < best.1 {
+                    best = (current.clone(), step);
+                } else if step > 2.0 * best.1 {
+                    // a linear rate near 1 lets rounding lengthen a step a little: only a clear growth stops
+                    break;
+                }
+                let mut z: Vec<f64> = current.vector.iter().zip(&t).map(|(x, t)| x + t).collect();
+                for xj in deflate.iter().map(|&j| &pairs[j].vector) {
+                    let h = dot(&matvec(self.pattern, self.m, xj), &z);
+                    z.iter_mut().zip(xj).for_each(|(zi, xi)| *zi -= h * xi);
+                }
+                let candidate = self.pair(z);
+                // still the same mode: most of its M-weight along the starting vector (the starting eigenvalues
+                // can be too far off to tell neighbours apart, the vectors are not)
+                let overlap = dot(&matvec(self.pattern, self.m, &pairs[i].vector), &candidate.vector).abs();
+                if overlap < std::f64::consts::FRAC_1_SQRT_2 {
+                    break;
+                }
+                current = candidate;
+                // below a few ε the vector no longer moves: the corrected pair is the answer
+                if step <= 1e-14 {
+                    best = (current.clone(), step);
+                    break;
+                }
+            }
+            if best.0.residual <= pairs[i].residual.max(REFINE_ABOVE) {
+                pairs[i] = best.0;
+            }
+        }
+        Ok(())
+    }
+
+    /// Olsen's correction t = −A⁻¹r + εA⁻¹Mx with A = K − λM (assembled), ε such that xᵀMt = 0; `None` when no
+    /// shift near λ gives a finite solve.
+    fn correction(&self, lu: &mut SparseLuReal, pair: &SymPair, sigma: f64) -> Option<Vec<f64>> {
+        let (s, x) = (pair.value, &pair.vector);
+        let r = self.residual_vector(s, x);
+        let mx = matvec(self.pattern, self.m, x);
+        // An exactly singular K − sM (s an eigenvalue of the assembled pencil to the last bit, or K itself for
+        // a rigid-body mode) is moved just below s; the correction is insensitive to the shift to first order.
+        for shift in [s, s - 1e-10 * s.abs().max(sigma), s - 1e-6 * s.abs().max(sigma)] {
+            let values: Vec<f64> = self.k.iter().zip(self.m).map(|(kk, mm)| kk - shift * mm).collect();
+            if lu.factor(&values).is_err() {
+                continue;
+            }
+            let mut a = r.clone();
+            let mut b = mx.clone();
+            if lu.solve_in_place(&mut a).is_err() || lu.solve_in_place(&mut b).is_err() {
+                continue;
+            }
+            let (xma, xmb) = (dot(&mx, &a), dot(&mx, &b));
+            if xmb == 0.0 || !xmb.is_finite() {
+                continue;
+            }
+            let e = xma / xmb;
+            let t: Vec<f64> = a.iter().zip(&b).map(|(ai, bi)| e * bi - ai).collect();
+            if t.iter().all(|v| v.is_finite()) {
+                return Some(t);
+            }
+        }
+        None
+    }
+}
+
+/// σ > 0 from the scale of the spectrum: a fifth of the lowest non-zero eigenvalue.
+///
+/// The shift-inverted operator's eigenvalues μ = 1/(λ + σ) carry an absolute error ε·max μ = ε/σ, a relative
+/// error ε(λ + σ)/σ in λ: σ far below the lowest flexible λ (a 10⁹ kg·m² end mass makes min k_ii/m_ii tiny)
+/// costs every flexible pair log₁₀(λ/σ) digits; σ far above it crowds the low μ together. Short Lanczos
+/// probes estimate the lowest non-zero eigenvalue, starting from a diagonal guess, until σ settles.
+fn spectral_shift(pattern: &Pattern, k: &[f64], m: &[f64], count: usize) -> Result<f64, ComputeError> {
+    let mut sigma = diagonal_shift(pattern, k, m);
+    for _ in 0..4 {
+        let probe = lanczos_lowest(pattern, k, m, sigma, count.max(4).min(pattern.n()), Some(40))?;
+        // rigid-body Ritz values are 0 to about ε·σ
+        let first = probe.iter().map(|p| p.value).filter(|&v| v > 1e-8 * sigma).fold(f64::INFINITY, f64::min);
+        if !first.is_finite() {
+            break;
+        }
+        let next = 0.2 * first;
+        let settled = (0.5..=2.0).contains(&(next / sigma));
+        sigma = next;
+        if settled {
+            break;
+        }
+    }
+    Ok(sigma)
+}
+
+/// D_i = 1/√m_ii (1 where m_ii is not positive: the Cholesky of M reports that later) [1/√(kg·m²)].
+fn inverse_sqrt_diagonal(pattern: &Pattern, m: &[f64]) -> Vec<f64> {
+    (0..pattern.n())
+        .map(|i| pattern.position(i, i).map_or(0.0, |p| m[p]))
+        .map(|mi| if mi > 0.0 && mi.is_finite() { 1.0 / mi.sqrt() } else { 1.0 })
+        .collect()
+}
+
+/// Values of D·A·D on the pattern.
+fn scale(pattern: &Pattern, a: &[f64], d: &[f64]) -> Vec<f64> {
+    let mut out = a.to_vec();
+    let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
+    for j in 0..pattern.n() {
+        for p in cp[j]..cp[j + 1] {
+            out[p] *= d[ri[p]] * d[j];
+        }
+    }
+    out
+}
+
+/// First guess of σ: of the order of the softest DOF's k_ii/m_ii.
+fn diagonal_shift(pattern: &Pattern, k: &[f64], m: &[f64]) -> f64 {
     let mut s = f64::INFINITY;
     let mut kmax: f64 = 0.0;
     let mut mmax: f64 = 0.0;
@@ -104,47 +317,109 @@ fn shift(pattern: &Pattern, k: &[f64], m: &[f64]) -> f64 {
     }
 }
 
+/// Vectors of the `count` lowest pairs, dense.
+///
+/// Shift-invert (Cholesky K + sM = LLᵀ, symmetric eigenproblem of L⁻¹ M L⁻ᵀ) resolves λ to a relative
+/// ε(λ + s)/s: a pair is taken from a solve only where μ > 10⁻⁶·max μ (about ten digits). When the wanted pairs
+/// reach higher than that, the standard form L_M⁻¹ K L_M⁻ᵀ of the Cholesky M = L_M L_Mᵀ (LAPACK sygv's
+/// reduction, absolute error ε·λ_max) gives the pairs above 10⁻⁶·λ_max, and the decades in between are sliced
+/// by shift-inverted solves at s = σ·10⁵, σ·10¹⁰, … (overlapping windows). Every solve's list is complete and
+/// ascending, so a pair is taken by its position. Whatever still misses the tolerance is refined afterwards on
+/// the original pencil.
 fn dense_lowest(
     pattern: &Pattern,
     k: &[f64],
     m: &[f64],
     sigma: f64,
     count: usize,
-) -> Result<Vec<SymPair>, ComputeError> {
-    let n = pattern.n();
-    let a = {
-        let shifted: Vec<f64> = k.iter().zip(m).map(|(kk, mm)| kk + sigma * mm).collect();
-        pattern.to_dense(&shifted)
-    };
+) -> Result<Vec<Vec<f64>>, ComputeError> {
+    let kd = pattern.to_dense(k);
     let md = pattern.to_dense(m);
-    let llt = a.llt(Side::Lower).map_err(|e| ComputeError::Singular {
-        context: "undamped modes: Cholesky of K + σM".into(),
-        detail: format!("{e:?} (K must be positive semi-definite and M positive definite)"),
+    let mut out: Vec<Option<Vec<f64>>> = vec![None; count];
+    // K's rounding (k_ii = Σ k_e) makes K + sM indefinite when sM is below ε|K|: move s up until it is not
+    let mut s = sigma;
+    let mut factored = false;
+    for _ in 0..8 {
+        if shift_invert_fill(&kd, &md, s, &mut out)? {
+            factored = true;
+            break;
+        }
+        s *= 1e3;
+    }
+    if !factored {
+        return Err(ComputeError::Singular {
+            context: "undamped modes: Cholesky of K + σM".into(),
+            detail: format!(
+                "not positive definite for σ up to {s:e} (K must be positive semi-definite and M positive definite)"
+            ),
+        });
+    }
+    if out.iter().all(Option::is_some) {
+        return Ok(out.into_iter().flatten().collect());
+    }
+    let n = kd.nrows();
+    let mllt = md.llt(Side::Lower).map_err(|e| ComputeError::Singular {
+        context: "undamped modes: Cholesky of M".into(),
+        detail: format!("{e:?} (M must be positive definite)"),
     })?;
+    let lm = mllt.L();
+    let evd = sandwich_eigen(lm, &kd)?;
+    let mut ym = evd.U().to_owned();
+    faer::linalg::triangular_solve::solve_upper_triangular_in_place(lm.transpose(), ym.as_mut(), Par::Seq);
+    let lmax = evd.S()[n - 1];
+    let column = |j: usize| (0..n).map(|i| ym[(i, j)]).collect::<Vec<f64>>();
+    for (j, slot) in out.iter_mut().enumerate() {
+        if slot.is_none() && evd.S()[j] >= 1e-6 * lmax {
+            *slot = Some(column(j));
+        }
+    }
+    while out.iter().any(Option::is_none) && s < lmax {
+        s *= 1e5;
+        shift_invert_fill(&kd, &md, s, &mut out)?;
+    }
+    for (j, slot) in out.iter_mut().enumerate() {
+        if slot.is_none() {
+            *slot = Some(column(j));
+        }
+    }
+    Ok(out.into_iter().flatten().collect())
+}
+
+/// One shift-inverted dense solve at s: fills the empty slots (position j = j-th lowest λ) whose μ is above
+/// 10⁻⁶·max μ. `Ok(false)` when K + sM is not numerically positive definite.
+fn shift_invert_fill(kd: &Mat<f64>, md: &Mat<f64>, s: f64, out: &mut [Option<Vec<f64>>]) -> Result<bool, ComputeError> {
+    let n = kd.nrows();
+    let a = Mat::<f64>::from_fn(n, n, |i, j| kd[(i, j)] + s * md[(i, j)]);
+    let Ok(llt) = a.llt(Side::Lower) else { return Ok(false) };
     let l = llt.L();
-    // C = L⁻¹ M L⁻ᵀ
-    let mut c = md.clone();
+    let evd = sandwich_eigen(l, md)?;
+    let mu_max = evd.S()[n - 1];
+    if mu_max.is_nan() || mu_max <= 0.0 {
+        return Ok(false);
+    }
+    let mut y = evd.U().to_owned();
+    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
+    // μ ascending → position j (j-th lowest λ) is index n − 1 − j
+    for (j, slot) in out.iter_mut().enumerate() {
+        let idx = n - 1 - j;
+        if slot.is_none() && evd.S()[idx] > 1e-6 * mu_max {
+            *slot = Some((0..n).map(|i| y[(i, idx)]).collect());
+        }
+    }
+    Ok(true)
+}
+
+/// Symmetric eigen-decomposition of L⁻¹ B L⁻ᵀ, eigenvalues ascending.
+fn sandwich_eigen(
+    l: faer::MatRef<'_, f64>,
+    b: &Mat<f64>,
+) -> Result<faer::linalg::solvers::SelfAdjointEigen<f64>, ComputeError> {
+    let mut c = b.clone();
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
     let mut ct = c.transpose().to_owned();
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, ct.as_mut(), Par::Seq);
-    let evd = ct
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| ComputeError::failed("undamped modes: symmetric eigensolver", format!("{e:?}")))?;
-    let mut y = evd.U().to_owned();
-    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
-    let mut out = Vec::with_capacity(count);
-    // μ ascending → the last `count` are the lowest λ
-    for idx in (n - count..n).rev() {
-        let mu = evd.S()[idx];
-        if mu <= 0.0 {
-            return Err(ComputeError::failed(
-                "undamped modes",
-                format!("the shifted pencil has a non-positive eigenvalue μ = {mu:e}: M is not positive definite"),
-            ));
-        }
-        out.push(SymPair { value: 1.0 / mu - sigma, vector: (0..n).map(|i| y[(i, idx)]).collect(), residual: 0.0 });
-    }
-    Ok(out)
+    ct.self_adjoint_eigen(Side::Lower)
+        .map_err(|e| ComputeError::failed("undamped modes: symmetric eigensolver", format!("{e:?}")))
 }
 
 /// Lanczos on (K + σM)⁻¹M; with `probe = Some(steps)` it stops after that many steps, converged or not.
@@ -157,10 +432,8 @@ fn lanczos_lowest(
     probe: Option<usize>,
 ) -> Result<Vec<SymPair>, ComputeError> {
     let n = pattern.n();
-    let shifted: Vec<f64> = k.iter().zip(m).map(|(kk, mm)| kk + sigma * mm).collect();
-    let mut lu = SparseLuReal::new(pattern)?;
-    lu.factor(&shifted)?;
-    let op = |v: &[f64], lu: &mut SparseLuReal| -> Result<Vec<f64>, ComputeError> {
+    let (sigma, mut lu) = ShiftedSolver::new(pattern, k, m, sigma)?;
+    let op = |v: &[f64], lu: &mut ShiftedSolver| -> Result<Vec<f64>, ComputeError> {
         let mut w = matvec(pattern, m, v);
         lu.solve_in_place(&mut w)?;
         Ok(w)
@@ -170,6 +443,7 @@ fn lanczos_lowest(
     let mut basis: Vec<Vec<f64>> = Vec::new();
     let mut mbasis: Vec<Vec<f64>> = Vec::new();
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    // the caller scales M to a unit diagonal, so a plain random start has M-weight on every DOF
     let mut v = rng.vector(n);
     m_orthonormalise(pattern, m, &basis, &mbasis, &mut v);
     let tol = 1e-13;
@@ -226,6 +500,56 @@ fn lanczos_lowest(
             v = w.iter().map(|x| x / bnorm).collect();
         }
         let _ = j;
+    }
+}
+
+/// Solver of (K + σM)z = b for Lanczos: a sparse Cholesky, or the sparse LU when no σ up to 10¹²× the wanted
+/// one gives a positive definite K + σM.
+///
+/// Why Cholesky first: its rounding errors are small relative to √(a_ii a_jj) entry by entry (invariant under
+/// diagonal scaling), so the soft DOFs of a train whose stiffnesses and inertias span many decades keep their
+/// digits; the pivoting LU compares entries across DOFs of very different scale and can lose all of them.
+enum ShiftedSolver {
+    Cholesky(faer::sparse::linalg::solvers::Llt<usize, f64>, usize),
+    Lu(Box<SparseLuReal>),
+}
+
+impl ShiftedSolver {
+    /// The solver and the shift it holds: K's rounding (k_ii = Σ k_e) makes K + σM indefinite when σM is below
+    /// ε|K| (a free train), so σ is raised tenfold until the Cholesky exists; a higher σ only slows Lanczos.
+    fn new(pattern: &Pattern, k: &[f64], m: &[f64], sigma: f64) -> Result<(f64, Self), ComputeError> {
+        let sym = pattern.symbolic();
+        let mut s = sigma;
+        for _ in 0..12 {
+            let values: Vec<f64> = k.iter().zip(m).map(|(kk, mm)| kk + s * mm).collect();
+            let a = faer::sparse::SparseColMatRef::<'_, usize, f64>::new(sym.as_ref(), &values);
+            if let Ok(llt) = a.sp_cholesky(Side::Lower) {
+                return Ok((s, ShiftedSolver::Cholesky(llt, pattern.n())));
+            }
+            s *= 10.0;
+        }
+        let values: Vec<f64> = k.iter().zip(m).map(|(kk, mm)| kk + sigma * mm).collect();
+        let mut lu = SparseLuReal::new(pattern)?;
+        lu.factor(&values)?;
+        Ok((sigma, ShiftedSolver::Lu(Box::new(lu))))
+    }
+
+    fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), ComputeError> {
+        match self {
+            ShiftedSolver::Cholesky(llt, n) => {
+                use faer::prelude::Solve;
+                llt.solve_in_place(faer::MatMut::from_column_major_slice_mut(b, *n, 1));
+                if b.iter().all(|v| v.is_finite()) {
+                    Ok(())
+                } else {
+                    Err(ComputeError::Singular {
+                        context: "Lanczos: sparse Cholesky solve".into(),
+                        detail: "the solution is not finite".into(),
+                    })
+                }
+            }
+            ShiftedSolver::Lu(lu) => lu.solve_in_place(b),
+        }
     }
 }
 

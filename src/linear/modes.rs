@@ -119,7 +119,9 @@ pub fn undamped_modes(asm: &Assembly, count: usize, opts: &ModeOptions) -> Resul
     let solve = |omega: f64, want: usize| -> Result<Vec<sym_eigen::SymPair>, ComputeError> {
         let (k, _) = asm.stiffness_damping(opts.speed, omega);
         let energy = |q: &[f64]| asm.strain_energy(omega, q);
-        sym_eigen::lowest(pattern, &k, asm.mass(), want, Some(&energy))
+        let apply = |q: &[f64]| asm.stiffness_times(omega, q);
+        let elements = sym_eigen::Elementwise { energy: &energy, apply: &apply };
+        sym_eigen::lowest(pattern, &k, asm.mass(), want, Some(&elements))
     };
     let base = solve(0.0, count)?;
     let mut out = Vec::with_capacity(count);
@@ -128,7 +130,17 @@ pub fn undamped_modes(asm: &Assembly, count: usize, opts: &ModeOptions) -> Resul
         let rigid = j < asm.rigid_modes;
         let (mut pair, mut iterations) = (pair, 0usize);
         if rigid {
-            if pair.value > 1e-8 * flexible_scale {
+            // ≈ 0 against the first flexible mode, or against what K's own rounding makes of a zero eigenvalue
+            // at this vector (k_ii = Σ k_e is rounded to ε·|K|): ε|x|ᵀ|K||x|/xᵀMx, which a soft first mode in a
+            // model with stiff springs can exceed
+            let (k, _) = asm.stiffness_damping(opts.speed, 0.0);
+            let abs_x: Vec<f64> = pair.vector.iter().map(|v| v.abs()).collect();
+            let abs_k: Vec<f64> = k.iter().map(|v| v.abs()).collect();
+            let xkx_abs: f64 = sym_eigen::matvec(pattern, &abs_k, &abs_x).iter().zip(&abs_x).map(|(a, b)| a * b).sum();
+            let xmx: f64 =
+                sym_eigen::matvec(pattern, asm.mass(), &pair.vector).iter().zip(&pair.vector).map(|(a, b)| a * b).sum();
+            let rounding = 64.0 * f64::EPSILON * xkx_abs / xmx;
+            if pair.value > (1e-8 * flexible_scale).max(rounding) {
                 return Err(ComputeError::failed(
                     "undamped modes",
                     format!(
@@ -234,8 +246,21 @@ pub(crate) fn continue_pair(
 }
 
 /// Shift for the damped problem: below the first flexible mode, in the left half-plane.
-fn damped_shift(undamped: &[UndampedMode]) -> f64 {
-    undamped.iter().find(|m| !m.rigid && m.omega > 0.0).map_or(-1.0, |m| -0.25 * m.omega)
+///
+/// When `undamped` holds only rigid-body modes (`--count 1`) the first flexible mode is computed here: a fixed
+/// σ = −1 rad/s would set the scale that tells the rigid-body double zero (split by ~√ε into ±real values)
+/// from real eigenvalues wrongly for models whose frequencies are far from 1 rad/s.
+fn damped_shift(asm: &Assembly, undamped: &[UndampedMode], opts: &ModeOptions) -> Result<f64, ComputeError> {
+    if let Some(m) = undamped.iter().find(|m| !m.rigid && m.omega > 0.0) {
+        return Ok(-0.25 * m.omega);
+    }
+    if asm.n() > asm.rigid_modes {
+        let more = undamped_modes(asm, asm.rigid_modes + 1, opts)?;
+        if let Some(m) = more.iter().find(|m| !m.rigid && m.omega > 0.0) {
+            return Ok(-0.25 * m.omega);
+        }
+    }
+    Ok(-1.0)
 }
 
 /// The `pairs` lowest damped pairs and the real eigenvalues.
@@ -245,7 +270,7 @@ pub fn damped_modes(
     undamped: &[UndampedMode],
     opts: &ModeOptions,
 ) -> Result<(Vec<DampedMode>, Vec<f64>), ComputeError> {
-    let sigma = damped_shift(undamped);
+    let sigma = damped_shift(asm, undamped, opts)?;
     let pattern: &Pattern = &asm.pattern;
     let solve = |omega: f64, want: usize| {
         let (k, c) = asm.stiffness_damping(opts.speed, omega);

@@ -406,6 +406,37 @@ impl Assembly {
         e
     }
 
+    /// K(ω)·q, the gradient of [`Self::strain_energy`], summed element by element from twists [N·m].
+    ///
+    /// Why not the assembled K: its diagonal k_ii = Σ k_e is rounded to ε·max k_e, which for a soft spring
+    /// next to a stiff one is a large relative change of the soft spring. An eigenpair's residual built from
+    /// element forces keeps every element's own relative accuracy, so refining against it recovers the low
+    /// modes that the assembled matrix only gives to a few digits when the stiffnesses span many decades.
+    pub fn stiffness_times(&self, omega: f64, q: &[f64]) -> Vec<f64> {
+        let comb = |c: &Combination| c.iter().map(|&(d, f)| q[d] * f).sum::<f64>();
+        let mut out = vec![0.0; q.len()];
+        let spread = |c: &Combination, force: f64, out: &mut [f64]| {
+            for &(d, f) in c {
+                out[d] += force * f;
+            }
+        };
+        for t in &self.energy {
+            match t {
+                EnergyTerm::Twist { twist, stiffness } => spread(twist, stiffness * comb(twist), &mut out),
+                EnergyTerm::Catalogue { twist, law } => {
+                    spread(twist, law.dynamic_stiffness(omega) * comb(twist), &mut out)
+                }
+                EnergyTerm::Residual { d, kr } => {
+                    let (a, b) = (comb(&d[0]), comb(&d[1]));
+                    spread(&d[0], kr[0][0] * a + kr[0][1] * b, &mut out);
+                    spread(&d[1], kr[0][1] * a + kr[1][1] * b, &mut out);
+                }
+                EnergyTerm::Modal { dof, stiffness } => out[*dof] += stiffness * q[*dof],
+            }
+        }
+        out
+    }
+
     /// First-order descriptor form at operating speed `speed` with frequency-dependent elements at `omega`,
     /// with one input column per node in `inputs` (unit torque).
     pub fn descriptor(&self, speed: f64, omega: f64, inputs: &[usize]) -> Descriptor {
