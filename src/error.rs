@@ -114,6 +114,28 @@ pub enum ComputeError {
         /// The relative tolerance that was wanted [-].
         wanted: f64,
     },
+    /// A time-domain run that stopped before its end — a budget spent, a limit of simulated time passed, the
+    /// solver failed — with the solver's work up to there.
+    #[error(
+        "{context}: {reason}; solver statistics: t = {t:.6} s reached, {steps} steps ({rejected} rejected), \
+         {jacobians} Jacobians, {lu} LU factorisations"
+    )]
+    Stopped {
+        /// What was run, e.g. "transient" or "rig at ω = 69 rad/s".
+        context: String,
+        /// Why it stopped, one line.
+        reason: String,
+        /// Simulated time reached \[s\].
+        t: f64,
+        /// Step attempts (accepted + rejected).
+        steps: usize,
+        /// Rejected step attempts.
+        rejected: usize,
+        /// Jacobian evaluations.
+        jacobians: usize,
+        /// LU factorisations (real and complex).
+        lu: usize,
+    },
     /// Any other numerical failure, described.
     #[error("{context}: {detail}")]
     Failed {
@@ -128,6 +150,24 @@ impl ComputeError {
     /// A generic failure with context.
     pub fn failed(context: impl Into<String>, detail: impl Into<String>) -> Self {
         ComputeError::Failed { context: context.into(), detail: detail.into() }
+    }
+
+    /// A time-domain run stopped at time `t` \[s\] for `reason`, with the solver's counters `stats`.
+    pub fn stopped(
+        context: impl Into<String>,
+        reason: impl Into<String>,
+        t: f64,
+        stats: &crate::solver::SolverStats,
+    ) -> Self {
+        ComputeError::Stopped {
+            context: context.into(),
+            reason: one_line(reason.into()),
+            t,
+            steps: stats.n_steps,
+            rejected: stats.n_rejected,
+            jacobians: stats.n_jacobian,
+            lu: stats.n_lu_real + stats.n_lu_complex,
+        }
     }
 }
 

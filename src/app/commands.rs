@@ -1,5 +1,6 @@
 //! The commands behind the CLI.
 
+use super::limits as lim;
 use super::{CalibrateArgs, Cli, Command, IceArgs, OutputArgs, RigArgs};
 use crate::coupling::hydraulic::{self, HydraulicCoupling};
 use crate::error::{Error, InputError};
@@ -85,10 +86,7 @@ fn speed(model: &Model, speed_rpm: Option<f64>) -> Result<f64, Error> {
 }
 
 fn count_arg(count: Option<usize>) -> Result<Option<usize>, Error> {
-    if count == Some(0) {
-        return Err(InputError::argument("--count", "must be ≥ 1").into());
-    }
-    Ok(count)
+    count.map(|k| lim::count("--count", k, lim::MAX_MODE_COUNT, "modes")).transpose()
 }
 
 fn write_file(path: &Path, content: &str) -> Result<(), Error> {
@@ -163,6 +161,7 @@ fn speed_grid(from_rpm: f64, to_rpm: f64, steps: usize) -> Result<Vec<f64>, Erro
     if steps < 2 {
         return Err(InputError::argument("--steps", format!("must be ≥ 2, got {steps}")).into());
     }
+    lim::count("--steps", steps, lim::MAX_SPEED_STEPS, "speeds")?;
     if to_rpm <= from_rpm {
         return Err(
             InputError::argument("--to-rpm", format!("must exceed --from-rpm = {from_rpm}, got {to_rpm}")).into()
@@ -189,6 +188,7 @@ fn campbell_data(
     let speeds = speed_grid(from, to, steps)?;
     let lines = match orders {
         Some(list) => {
+            lim::list_len("--orders", &list, lim::MAX_ORDER_LINES)?;
             let mut l = Vec::new();
             for o in list {
                 let o = finite_arg("--orders", o, f64::MIN_POSITIVE)?;
@@ -277,9 +277,7 @@ fn response(
         InputError::argument("--input", format!("`{input}` is not a node (nodes: {})", known.join(", ")))
     })?;
     let o = asm.output_or_error("--output", output)?.clone();
-    if points == 0 {
-        return Err(InputError::argument("--points", "must be ≥ 1").into());
-    }
+    lim::count("--points", points, lim::MAX_RESPONSE_POINTS, "frequencies")?;
     let speed = speed(&model, speed_rpm)?;
     let (lo, hi) = match (from_hz, to_hz) {
         (Some(a), Some(b)) => (a, b),
@@ -361,12 +359,10 @@ fn load_coupling(path: &Option<PathBuf>) -> Result<HydraulicCoupling, Error> {
 }
 
 /// Frequencies from `--omega-rad-s`, or `points` log-spaced from 0.05·ω0 to 2·ω0 [rad/s].
-fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize) -> Result<Vec<f64>, Error> {
+fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize, max: usize) -> Result<Vec<f64>, Error> {
     match list {
         Some(l) => {
-            if l.is_empty() {
-                return Err(InputError::argument("--omega-rad-s", "give at least one frequency").into());
-            }
+            lim::list_len("--omega-rad-s", l, max)?;
             l.iter().map(|&w| finite_arg("--omega-rad-s", w, f64::MIN_POSITIVE)).collect()
         }
         None => Ok(rig::studies::catalogue_frequencies(c, points)),
@@ -375,7 +371,7 @@ fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize) -> Resu
 
 fn catalogue(path: Option<PathBuf>, list: Option<Vec<f64>>, out: &OutputArgs) -> Result<Outcome, Error> {
     let c = load_coupling(&path)?;
-    let w = omegas(&c, &list, 20)?;
+    let w = omegas(&c, &list, 20, lim::MAX_CATALOGUE_FREQUENCIES)?;
     let t = rc::catalogue_table(&c, &w);
     let draw = || {
         use crate::report::plot::{Series, Style, line_chart, stack};
@@ -427,10 +423,7 @@ fn coupling_info(path: Option<PathBuf>, out: &OutputArgs) -> Result<Outcome, Err
 fn rig_setup(path: &Option<PathBuf>, a: &RigArgs) -> Result<(HydraulicCoupling, RigOptions), Error> {
     let mut c = load_coupling(path)?;
     if let Some(n) = a.cells {
-        if n == 0 {
-            return Err(InputError::argument("--cells", "must be ≥ 1").into());
-        }
-        c = c.with_cells(n);
+        c = c.with_cells(lim::count("--cells", n, lim::MAX_CELLS, "cells")?);
     }
     if let Some(cd) = a.discharge_coefficient {
         if !(cd.is_finite() && (0.0..=1.0).contains(&cd)) {
@@ -447,8 +440,8 @@ fn rig_setup(path: &Option<PathBuf>, a: &RigArgs) -> Result<(HydraulicCoupling, 
         c.spring_height_calibrated = false;
     }
     let amp = finite_arg("--amplitude-fraction", a.amplitude_fraction, f64::MIN_POSITIVE)?;
-    let rtol = finite_arg("--rtol", a.rtol, 1e-14)?;
-    let steady = finite_arg("--steady-tolerance", a.steady_tolerance, 1e-14)?;
+    let rtol = lim::tolerance("--rtol", a.rtol, (lim::MIN_RTOL, lim::MAX_RTOL))?;
+    let steady = lim::tolerance("--steady-tolerance", a.steady_tolerance, lim::STEADY_TOLERANCE_RANGE)?;
     Ok((c, RigOptions { amplitude_fraction: amp, rtol, steady_tolerance: steady, ..RigOptions::default() }))
 }
 
@@ -477,7 +470,7 @@ fn rig_command(path: Option<PathBuf>, a: &RigArgs, out: &OutputArgs) -> Result<O
     if let Some(amps) = &a.amplitudes {
         return rig_amplitudes(&c, amps, a, &o, out);
     }
-    let w = omegas(&c, &a.omega_rad_s, 12)?;
+    let w = omegas(&c, &a.omega_rad_s, 12, lim::MAX_RIG_FREQUENCIES)?;
     let pts = rig_sweep(&c, &w, &o)?;
     let t = rc::rig_table(&pts);
     let text = format!(
@@ -515,9 +508,16 @@ fn rig_amplitudes(
         }
     }
     let w = match &a.omega_rad_s {
-        Some(_) => omegas(c, &a.omega_rad_s, 3)?,
+        Some(_) => omegas(c, &a.omega_rad_s, 3, lim::MAX_RIG_FREQUENCIES)?,
         None => rig::amplitude::default_frequencies(c),
     };
+    if w.len() * amps.len() > lim::MAX_RIG_RUNS {
+        return Err(InputError::argument(
+            "--amplitudes",
+            format!("{} amplitudes × {} frequencies exceed {} rig runs", amps.len(), w.len(), lim::MAX_RIG_RUNS),
+        )
+        .into());
+    }
     eprintln!("rig: {} frequencies × {} amplitudes …", w.len(), amps.len());
     let pts = rig::amplitude::amplitude_sweep(c, &w, amps, o)?;
     let tn = c.catalogue.nominal_torque;
@@ -578,7 +578,7 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
         }
     }
     let w = match &a.omega_rad_s {
-        Some(_) => omegas(&c, &a.omega_rad_s, 11)?,
+        Some(_) => omegas(&c, &a.omega_rad_s, 11, lim::MAX_RIG_FREQUENCIES)?,
         None => {
             // the catalogue formulas are published to a few ω0; beyond 10·ω0 the rig would only measure the limiter
             let r = a.to_ratio;
@@ -592,10 +592,12 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
         }
     };
     opts.rig.amplitude_fraction = finite_arg("--amplitude-fraction", a.amplitude_fraction, f64::MIN_POSITIVE)?;
-    opts.rig.rtol = finite_arg("--rtol", a.rtol, 1e-14)?;
-    opts.rig.steady_tolerance = finite_arg("--steady-tolerance", a.steady_tolerance, 1e-14)?;
-    opts.stiffness_tolerance = finite_arg("--stiffness-tolerance", a.stiffness_tolerance, f64::MIN_POSITIVE)?;
-    opts.damping_tolerance = finite_arg("--damping-tolerance", a.damping_tolerance, f64::MIN_POSITIVE)?;
+    opts.rig.rtol = lim::tolerance("--rtol", a.rtol, (lim::MIN_RTOL, lim::MAX_RTOL))?;
+    opts.rig.steady_tolerance = lim::tolerance("--steady-tolerance", a.steady_tolerance, lim::STEADY_TOLERANCE_RANGE)?;
+    opts.stiffness_tolerance =
+        lim::tolerance("--stiffness-tolerance", a.stiffness_tolerance, lim::CALIBRATION_TOLERANCE_RANGE)?;
+    opts.damping_tolerance =
+        lim::tolerance("--damping-tolerance", a.damping_tolerance, lim::CALIBRATION_TOLERANCE_RANGE)?;
     if !(1..=10_000).contains(&a.max_evaluations) {
         return Err(
             InputError::argument("--max-evaluations", format!("must be 1 … 10000, got {}", a.max_evaluations)).into()
@@ -751,11 +753,26 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
     };
     let speed_factor = finite_arg("--speed-factor", a.speed_factor, f64::MIN_POSITIVE)?;
     let after = finite_arg("--after", a.after, 0.0)?;
-    let rtol = finite_arg("--rtol", a.rtol, 1e-12)?;
+    if after > crate::transient::MAX_AFTER_ICE {
+        return Err(InputError::argument(
+            "--after",
+            format!("must be at most {} s, got {after}", crate::transient::MAX_AFTER_ICE),
+        )
+        .into());
+    }
+    // the hydraulic coupling's oil states reach their rounding floor sooner than the linear train
+    let min_rtol = if coupling == CouplingChoice::Hydraulic { lim::MIN_RTOL_HYDRAULIC } else { lim::MIN_RTOL };
+    let rtol = lim::tolerance("--rtol", a.rtol, (min_rtol, lim::MAX_RTOL))?;
+    let max_steps = lim::count("--max-steps", a.max_steps, lim::MAX_STEP_BUDGET, "steps")?;
+    if !(a.max_wall_time > 0.0 && a.max_wall_time <= lim::MAX_WALL_TIME) {
+        return Err(InputError::argument(
+            "--max-wall-time",
+            format!("must lie in (0, {}] s, got {}", lim::MAX_WALL_TIME, a.max_wall_time),
+        )
+        .into());
+    }
     if let Some(n) = a.cells {
-        if n == 0 {
-            return Err(InputError::argument("--cells", "must be ≥ 1").into());
-        }
+        let n = lim::count("--cells", n, lim::MAX_CELLS, "cells")?;
         for (_, h) in &mut model.physical_couplings {
             *h = h.with_cells(n);
         }
@@ -787,10 +804,23 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
         )
         .into());
     }
-    let settling_tolerance =
-        a.settling_tolerance.map(|v| finite_arg("--settling-tolerance", v, f64::MIN_POSITIVE)).transpose()?;
-    let max_settling_time =
-        a.max_settling_time.map(|v| finite_arg("--max-settling-time", v, f64::MIN_POSITIVE)).transpose()?;
+    let settling_tolerance = a
+        .settling_tolerance
+        .map(|v| lim::tolerance("--settling-tolerance", v, lim::SETTLING_TOLERANCE_RANGE))
+        .transpose()?;
+    let max_settling_time = a
+        .max_settling_time
+        .map(|v| {
+            let v = finite_arg("--max-settling-time", v, f64::MIN_POSITIVE)?;
+            if v > crate::transient::MAX_SETTLING_TIME {
+                return Err(Error::from(InputError::argument(
+                    "--max-settling-time",
+                    format!("must be at most {} s, got {v}", crate::transient::MAX_SETTLING_TIME),
+                )));
+            }
+            Ok(v)
+        })
+        .transpose()?;
     Ok(TransientOptions {
         coupling,
         condition,
@@ -800,14 +830,21 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
         ice,
         settling_tolerance,
         max_settling_time,
+        max_steps,
+        max_wall_time: a.max_wall_time,
         ..TransientOptions::default()
     })
 }
 
 fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &OutputArgs) -> Result<Outcome, Error> {
     let mut model = load(&path)?;
-    let opts = ice_setup(&mut model, a)?;
-    let r = crate::transient::run(&model, &opts)?;
+    let mut opts = ice_setup(&mut model, a)?;
+    opts.progress = Some(run_progress(a.quiet || out.json));
+    let r = crate::transient::run(&model, &opts);
+    if let Some(bar) = opts.progress.take() {
+        bar.finish_and_clear();
+    }
+    let r = r?;
     let cmp = if a.no_linear {
         None
     } else {
@@ -846,6 +883,21 @@ fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &Out
     finish(out, text, doc, Some(&peaks), Some(&draw), 0)
 }
 
+/// A spinner on stderr showing a time-domain run's phase, simulated time and steps (hidden with `--quiet`; indicatif
+/// hides it too when stderr is not a terminal).
+fn run_progress(quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    if let Ok(style) = indicatif::ProgressStyle::with_template("ice {spinner} {msg} ({elapsed})") {
+        bar.set_style(style);
+    }
+    // ticks from its own thread: a sign of life even while one step is slow
+    bar.enable_steady_tick(std::time::Duration::from_millis(250));
+    bar
+}
+
 #[allow(clippy::too_many_arguments)]
 fn ice_sweep(
     path: Option<PathBuf>,
@@ -866,6 +918,21 @@ fn ice_sweep(
         .ice_params
         .clone()
         .ok_or_else(|| InputError::key(&model.source, "ice", "missing: a sweep needs an [ice] section"))?;
+    for (option, len) in [
+        ("--classes", classes.as_ref().map(Vec::len)),
+        ("--cases", cases.as_ref().map(Vec::len)),
+        ("--speed-factors", speed_factors.as_ref().map(Vec::len)),
+        ("--start-angles-deg", start_angles_deg.as_ref().map(Vec::len)),
+        ("--couplings", couplings.as_ref().map(Vec::len)),
+    ] {
+        if let Some(n) = len {
+            lim::count(option, n, lim::MAX_SWEEP_LIST, "values")?;
+        }
+    }
+    if random > lim::MAX_SWEEP_LIST {
+        return Err(InputError::argument("--random", format!("must be at most {}, got {random}", lim::MAX_SWEEP_LIST))
+            .into());
+    }
     let classes = match classes {
         Some(l) => l
             .iter()
@@ -888,7 +955,11 @@ fn ice_sweep(
     }
     let start_angles_deg = start_angles_deg.unwrap_or(vec![0.0]);
     for &a in &start_angles_deg {
-        finite_arg("--start-angles-deg", a, 0.0)?;
+        // a phase: 0 … 360° covers every start; larger angles only lose precision in the phase arithmetic
+        if !(a.is_finite() && (0.0..=360.0).contains(&a)) {
+            return Err(InputError::argument("--start-angles-deg", format!("each must lie in 0 … 360 [deg], got {a}"))
+                .into());
+        }
     }
     let couplings = couplings
         .unwrap_or(vec!["hydraulic".into()])
@@ -913,6 +984,18 @@ fn ice_sweep(
             (i, n)
         }
     };
+    let total = classes.len() * cases.len() * speed_factors.len() * start_angles_deg.len() * couplings.len() + random;
+    if total > lim::MAX_SWEEP_CASES {
+        return Err(InputError::argument(
+            "--random",
+            format!(
+                "the sweep has {total} cases (--classes × --cases × --speed-factors × --start-angles-deg × --couplings \
+                 + --random), above the bound {}",
+                lim::MAX_SWEEP_CASES
+            ),
+        )
+        .into());
+    }
     let spec = SweepSpec { classes, cases, speed_factors, start_angles_deg, couplings, random, seed };
     let result = run_sweep(&model, &spec, shard, &TransientOptions::default())?;
     let t = rt::sweep_table(&result);

@@ -5,6 +5,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod commands;
+pub mod limits;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -149,6 +150,15 @@ pub struct IceArgs {
     /// Simulated time after the earliest start allowed for settling, then exit 1 [s]; default the model's, else 150.
     #[arg(long)]
     pub max_settling_time: Option<f64>,
+    /// Step budget of the run (solver step attempts); once spent, exit 1 with the solver statistics.
+    #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_STEPS)]
+    pub max_steps: usize,
+    /// Wall-clock budget of the run [s]; once spent, exit 1 with the solver statistics.
+    #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_WALL_TIME)]
+    pub max_wall_time: f64,
+    /// No progress on stderr (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// The commands.

@@ -40,7 +40,22 @@ pub struct RigOptions {
     pub samples_per_cycle: usize,
     /// Cells modelled explicitly: 1 (one cell, forces scaled by n) or n (every cell).
     pub modelled_cells: usize,
+    /// Step budget of one rig run, every cycle together (step attempts); spent: an error with the solver
+    /// statistics. Default [`DEFAULT_RIG_MAX_STEPS`].
+    pub max_steps: usize,
+    /// Wall-clock budget of one rig run \[s\]; spent: an error with the solver statistics. Default
+    /// [`DEFAULT_RIG_MAX_WALL_TIME`].
+    pub max_wall_time: f64,
 }
+
+/// Default step budget of one rig run (step attempts): a point of the default sweep takes a few hundred to a few
+/// thousand steps a cycle and settles within tens of cycles; 2 000 000 steps is ≈ 20 s of work and 400 cycles of
+/// the stiffest point.
+pub const DEFAULT_RIG_MAX_STEPS: usize = 2_000_000;
+
+/// Default wall-clock budget of one rig run \[s\]: a point takes 20 ms … 1 s in release; five minutes means it
+/// cannot finish.
+pub const DEFAULT_RIG_MAX_WALL_TIME: f64 = 300.0;
 
 impl Default for RigOptions {
     fn default() -> Self {
@@ -51,6 +66,8 @@ impl Default for RigOptions {
             max_cycles: 400,
             samples_per_cycle: 720,
             modelled_cells: 1,
+            max_steps: DEFAULT_RIG_MAX_STEPS,
+            max_wall_time: DEFAULT_RIG_MAX_WALL_TIME,
         }
     }
 }
@@ -203,10 +220,15 @@ pub fn run_point_from(
         x0[iw..].fill(0.0);
     }
     consistent_twist(&mut sys, &mut x0)?;
+    let wall = std::time::Duration::try_from_secs_f64(opts.max_wall_time).ok().filter(|d| !d.is_zero());
     let options = Radau5Options {
         rtol: Tolerance::Scalar(opts.rtol),
         atol: Tolerance::Scalar(1e-3 * opts.rtol),
-        max_steps: 2_000_000,
+        max_steps: opts.max_steps.max(1),
+        step_budget: Some(opts.max_steps.max(1)),
+        wall_time_budget: Some(wall.ok_or_else(|| {
+            ComputeError::failed("rig", format!("max_wall_time must be > 0 s, got {}", opts.max_wall_time))
+        })?),
         ..Radau5Options::default()
     };
     let xi0 = sys.scaled(&x0);
@@ -243,7 +265,9 @@ pub fn run_point_from(
                     }
                     ControlFlow::Continue(())
                 })
-                .map_err(solver_error(omega))?;
+                .map_err(|e| {
+                    ComputeError::stopped(format!("rig at ω = {omega} rad/s"), e.to_string(), solver.t(), solver.stats())
+                })?;
             match stop {
                 Stop::Reached | Stop::Interrupted => break,
                 Stop::Event(ev) => {

@@ -113,6 +113,30 @@ pub enum SolverError {
         max_steps: usize,
     },
 
+    /// The step budget over the solver's life ([`Radau5Options::step_budget`]) was spent.
+    ///
+    /// [`Radau5Options::step_budget`]: crate::solver::Radau5Options::step_budget
+    #[error("step budget spent: {budget} step attempts taken and t = {t} reached")]
+    StepBudget {
+        /// Time reached, s.
+        t: f64,
+        /// The budget that was spent (step attempts).
+        budget: usize,
+    },
+
+    /// The wall-clock budget ([`Radau5Options::wall_time_budget`]) was spent.
+    ///
+    /// [`Radau5Options::wall_time_budget`]: crate::solver::Radau5Options::wall_time_budget
+    #[error("wall-clock budget spent: {elapsed:.1} s of {budget:.1} s and t = {t} reached")]
+    WallTimeBudget {
+        /// Time reached, s.
+        t: f64,
+        /// Wall-clock time since the solver's creation, s.
+        elapsed: f64,
+        /// The budget, s.
+        budget: f64,
+    },
+
     /// The iteration matrix was singular repeatedly (5 times), even after halving the step.
     #[error("iteration matrix repeatedly singular at t = {t} (h = {h}, {count} singular factorizations)")]
     SingularMatrix {

@@ -1,6 +1,7 @@
 //! Solver options: a plain struct with defaults (Hairer's RADAU5 defaults where they exist).
 
 use super::error::SolverError;
+use std::time::Duration;
 
 /// A tolerance that is either one value for all components or one value per component.
 ///
@@ -142,6 +143,14 @@ pub struct Radau5Options {
     /// Step attempts allowed per `integrate` / `solve_dense` / `step` call (a long run may be
     /// continued with another call). Default 100 000.
     pub max_steps: usize,
+    /// Step attempts allowed over the solver's whole life, every call together, so that a run made of many
+    /// short calls (an event loop) is bounded too; spent: [`SolverError::StepBudget`]. Default `None` (only
+    /// `max_steps` per call).
+    pub step_budget: Option<usize>,
+    /// Wall-clock time allowed from the solver's creation, checked before every step attempt: a run whose
+    /// steps turn out far dearer than planned ends instead of hanging; spent: [`SolverError::WallTimeBudget`].
+    /// Default `None`.
+    pub wall_time_budget: Option<Duration>,
     /// Newton iterations per step before the step is retried with h/2. Default 7.
     pub max_newton_iter: usize,
     /// Newton stopping tolerance relative to the error tolerance (`None`:
@@ -185,6 +194,8 @@ impl Default for Radau5Options {
             h0: None,
             hmax: f64::INFINITY,
             max_steps: 100_000,
+            step_budget: None,
+            wall_time_budget: None,
             max_newton_iter: 7,
             newton_tol: None,
             safety: 0.9,
@@ -232,6 +243,14 @@ impl Radau5Options {
         }
         if self.max_steps == 0 {
             return Err(bad("max_steps", 0.0, "must be >= 1"));
+        }
+        if self.step_budget == Some(0) {
+            return Err(bad("step_budget", 0.0, "must be >= 1"));
+        }
+        if let Some(w) = self.wall_time_budget
+            && w.is_zero()
+        {
+            return Err(bad("wall_time_budget", 0.0, "must be > 0 s"));
         }
         if self.max_newton_iter == 0 {
             return Err(bad("max_newton_iter", 0.0, "must be >= 1"));

@@ -210,6 +210,8 @@ pub struct Radau5 {
     stats: SolverStats,
     /// `stats.n_steps` when the current `integrate`/`step` call started (for `max_steps`).
     step_base: usize,
+    /// When the solver was created (for `wall_time_budget`).
+    created: std::time::Instant,
 }
 
 impl Radau5 {
@@ -282,6 +284,7 @@ impl Radau5 {
             step_events: Vec::new(),
             stats: SolverStats::default(),
             step_base: 0,
+            created: std::time::Instant::now(),
         })
     }
 
@@ -657,6 +660,27 @@ impl Radau5 {
     }
 
     /// Step attempts until one is accepted. Returns whether the step ended at `t_stop`.
+    /// The life-long budgets: step attempts (the counter is already incremented for this attempt) and wall-clock
+    /// time since creation.
+    fn check_budgets(&self) -> Result<(), SolverError> {
+        if let Some(budget) = self.opts.step_budget
+            && self.stats.n_steps > budget
+        {
+            return Err(SolverError::StepBudget { t: self.t, budget });
+        }
+        if let Some(budget) = self.opts.wall_time_budget {
+            let elapsed = self.created.elapsed();
+            if elapsed > budget {
+                return Err(SolverError::WallTimeBudget {
+                    t: self.t,
+                    elapsed: elapsed.as_secs_f64(),
+                    budget: budget.as_secs_f64(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     fn advance(&mut self, sys: &mut dyn OdeSystem, t_stop: f64) -> Result<bool, SolverError> {
         let fixed = self.opts.fixed_step;
         let nit = self.opts.max_newton_iter;
@@ -697,6 +721,7 @@ impl Radau5 {
             if self.stats.n_steps - self.step_base > self.opts.max_steps {
                 return Err(SolverError::TooManySteps { t: self.t, max_steps: self.opts.max_steps });
             }
+            self.check_budgets()?;
             if 0.1 * h.abs() <= self.t.abs() * UROUND || h <= f64::MIN_POSITIVE {
                 return Err(if last_was_newton {
                     SolverError::NewtonDivergence { t: self.t, h, failures: newton_failures }
@@ -859,4 +884,79 @@ fn build_structure(
         IterationMatrices::dense(&layout)
     };
     Ok((jac, mass, lin))
+}
+
+#[cfg(test)]
+mod budget_tests {
+    use super::*;
+    use crate::solver::FnSystem;
+    use std::ops::ControlFlow;
+    use std::time::Duration;
+
+    /// A lightly damped oscillator over many periods: thousands of steps at a tight tolerance.
+    fn oscillator() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
+        FnSystem::new(2, |_t: f64, x: &[f64], f: &mut [f64]| {
+            f[0] = x[1];
+            f[1] = -100.0 * x[0] - 0.01 * x[1];
+        })
+    }
+
+    #[test]
+    fn the_step_budget_counts_every_call_and_stops_with_the_time_reached() {
+        let mut sys = oscillator();
+        let opts = Radau5Options { rtol: 1e-8.into(), step_budget: Some(50), ..Default::default() };
+        let mut s = Radau5::new(&sys, 0.0, &[1.0, 0.0], opts).unwrap();
+        // many short calls: max_steps per call alone would never stop this loop early
+        let mut end = 0.0;
+        let err = loop {
+            end += 0.05;
+            match s.integrate(&mut sys, end, |_| ControlFlow::Continue(())) {
+                Ok(_) => assert!(end < 100.0, "the budget was not enforced across calls"),
+                Err(e) => break e,
+            }
+        };
+        match err {
+            SolverError::StepBudget { t, budget } => {
+                assert_eq!(budget, 50);
+                assert!(t > 0.0 && t < end, "{t}");
+                assert_eq!(s.t(), t);
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(s.stats().n_steps, 51, "the attempt over the budget is counted, none after it");
+    }
+
+    #[test]
+    fn the_wall_time_budget_ends_a_run_that_would_take_longer() {
+        let mut sys = oscillator();
+        let opts = Radau5Options {
+            rtol: 1e-10.into(),
+            max_steps: usize::MAX,
+            wall_time_budget: Some(Duration::from_millis(20)),
+            ..Default::default()
+        };
+        let mut s = Radau5::new(&sys, 0.0, &[1.0, 0.0], opts).unwrap();
+        let started = std::time::Instant::now();
+        let err = s.integrate(&mut sys, 1e9, |_| ControlFlow::Continue(())).unwrap_err();
+        let SolverError::WallTimeBudget { t, elapsed, budget } = err else { panic!("{err:?}") };
+        assert!(elapsed > 0.02 && budget == 0.02, "{elapsed} {budget}");
+        assert!(t > 0.0 && t < 1e9);
+        // checked before every step attempt: it ends within a few steps of the budget
+        assert!(started.elapsed() < Duration::from_secs(5));
+    }
+
+    #[test]
+    fn budgets_of_zero_are_invalid_options() {
+        let sys = oscillator();
+        let zero_steps = Radau5Options { step_budget: Some(0), ..Default::default() };
+        assert!(matches!(
+            Radau5::new(&sys, 0.0, &[1.0, 0.0], zero_steps),
+            Err(SolverError::InvalidOption { name: "step_budget", .. })
+        ));
+        let zero_time = Radau5Options { wall_time_budget: Some(Duration::ZERO), ..Default::default() };
+        assert!(matches!(
+            Radau5::new(&sys, 0.0, &[1.0, 0.0], zero_time),
+            Err(SolverError::InvalidOption { name: "wall_time_budget", .. })
+        ));
+    }
 }

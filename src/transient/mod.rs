@@ -15,6 +15,40 @@ pub use settle::Settling;
 use std::ops::ControlFlow;
 pub use system::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
 
+/// Default step budget of one time-domain run (step attempts, every phase together): 100× the ≈ 9 600 steps of
+/// the reference ICE-1A case (36-cell hydraulic coupling, rtol 1e-6), which at ≈ 30 µs a step (release) is about
+/// half a minute of work; a run that needs more is not converging, and ends with exit 1 and its statistics.
+pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
+
+/// Default wall-clock budget of one time-domain run \[s\]: the reference case takes 0.15 s in release and a few
+/// seconds in the dev profile; five minutes leaves room for slow machines and tight tolerances while a run that
+/// cannot finish still ends, with exit 1 and its statistics.
+pub const DEFAULT_MAX_WALL_TIME: f64 = 300.0;
+
+/// Latest earliest start of the ice (`ice.start_time`) \[s\]: a run-up settles within seconds; a later start
+/// only simulates the settled train for longer (each simulated second costs ≈ 700 steps).
+pub const MAX_START_TIME: f64 = 600.0;
+
+/// Longest wait for the run-up to settle (`ice.max_settling_time`, `--max-settling-time`) \[s\]: the reference
+/// train settles in ≈ 9 s; a train that has not settled in ten minutes of simulated time will not.
+pub const MAX_SETTLING_TIME: f64 = 600.0;
+
+/// Longest simulated time after the last ice contact (`--after`) \[s\]: the ringing of the slowest flexible mode
+/// has decayed within seconds; the time series is stored at 1 ms, so 60 s is ≈ 60 000 samples a channel.
+pub const MAX_AFTER_ICE: f64 = 60.0;
+
+/// Once the first contact is armed (at most one propeller revolution ahead), it must come within this many
+/// revolution times at the bollard speed [-]; a propeller that turns slower than 1/20 of it is stalled.
+pub const CONTACT_WAIT_REVOLUTIONS: f64 = 20.0;
+
+/// The ice sequence must end within this multiple of its duration at the bollard speed [-]: the ice slows the
+/// propeller by a few per cent (5.7 % in the reference case); twenty times longer means it has stalled it.
+pub const SEQUENCE_SLOWDOWN: f64 = 20.0;
+
+/// Largest simulated time of any run \[s\]: [`MAX_START_TIME`] + [`MAX_SETTLING_TIME`] + the contact, the sequence
+/// and [`MAX_AFTER_ICE`] fit well within it; a run beyond it ends with exit 1 whatever kept it going.
+pub const MAX_SIMULATED_TIME: f64 = 1800.0;
+
 /// Damping frequency of the classic linear coupling, the thesis's coupling-ref (§5.1): the default of
 /// `torvib ice --coupling linear`, of the sweeps and of the report [rad/s].
 pub const COUPLING_REF_DAMPING_FREQUENCY: f64 = 43.0;
@@ -78,6 +112,14 @@ pub struct TransientOptions {
     pub max_settling_time: Option<f64>,
     /// Set-point speeds scaled by this factor (sweeps over speed) [-].
     pub speed_factor: f64,
+    /// Step budget of the whole run (step attempts); spent: exit 1 with the solver statistics (default
+    /// [`DEFAULT_MAX_STEPS`]).
+    pub max_steps: usize,
+    /// Wall-clock budget of the whole run \[s\]; spent: exit 1 with the solver statistics (default
+    /// [`DEFAULT_MAX_WALL_TIME`]).
+    pub max_wall_time: f64,
+    /// Where to show the run's progress (simulated time, phase, steps); `None` shows nothing.
+    pub progress: Option<indicatif::ProgressBar>,
 }
 
 impl Default for TransientOptions {
@@ -99,6 +141,9 @@ impl Default for TransientOptions {
             settling_tolerance: None,
             max_settling_time: None,
             speed_factor: 1.0,
+            max_steps: DEFAULT_MAX_STEPS,
+            max_wall_time: DEFAULT_MAX_WALL_TIME,
+            progress: None,
         }
     }
 }
@@ -463,13 +508,21 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
     };
     let n = dt.n();
     let x0 = vec![0.0; n];
+    let (max_steps, wall) = budgets(opts)?;
     let options = Radau5Options {
         rtol: Tolerance::Scalar(opts.rtol),
         atol: Tolerance::Vector(dt.atol.iter().map(|a| a * opts.rtol / 1e-6).collect()),
-        max_steps: 5_000_000,
+        // the run's budgets hold over every call together; one call may use all of it
+        max_steps,
+        step_budget: Some(max_steps),
+        wall_time_budget: Some(wall),
         ..Radau5Options::default()
     };
     let mut solver = Radau5::new(&dt, 0.0, &x0, options).map_err(compute("transient: solver setup"))?;
+    let stopped = |s: &Radau5, reason: String| -> Error {
+        ComputeError::stopped("transient", reason, s.t(), s.stats()).into()
+    };
+    let limits = RunLimits::new(model, opts);
     // end time: the ice sequence's end is known once it starts (its duration in angle at the bollard speed is
     // only an estimate before): integrate to a provisional end and extend
     let names = channel_names(&dt);
@@ -490,15 +543,33 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
     // a provisional horizon while the sequence's end is unknown; short while waiting for the train to settle, so
     // that the contact is armed soon after the criterion holds
     let horizon = |t: f64, waiting: bool| t + if waiting { 0.25 } else { 1.0 };
+    let mut armed: Option<(f64, f64, f64)> = None;
     loop {
         let waiting = waiter.as_ref().is_some_and(settle::Waiter::sampling);
         let target = if t_end.is_finite() { t_end } else { horizon(solver.t(), waiting) };
+        let phase = match (ice_begin, ice_end) {
+            (None, _) if waiting => "run-up, waiting to settle",
+            (Some(_), None) => "ice sequence",
+            (Some(_), Some(_)) => "after the ice",
+            _ => "run",
+        };
         let stop = {
             let mut recorded: Vec<(f64, Vec<f64>)> = Vec::new();
             let mut monitored: Vec<(f64, Vec<f64>)> = Vec::new();
             let out_dt = opts.output_step;
             let stop = solver
                 .integrate(&mut dt, target, |view| {
+                    // a sign of life every 64 accepted steps (indicatif limits the redraws)
+                    if let Some(bar) = &opts.progress
+                        && view.stats().n_accepted % 64 == 0
+                    {
+                        bar.set_message(format!(
+                            "{phase}: t = {:.3} s simulated, {} steps ({} rejected)",
+                            view.t(),
+                            view.stats().n_steps,
+                            view.stats().n_rejected
+                        ));
+                    }
                     while waiting && (next_sample as f64) * settle::SAMPLE_STEP <= view.t() + 1e-12 {
                         let ts = next_sample as f64 * settle::SAMPLE_STEP;
                         let mut xs = vec![0.0; n];
@@ -519,7 +590,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                     }
                     ControlFlow::Continue(())
                 })
-                .map_err(compute("transient"))?;
+                .map_err(|e| stopped(&solver, e.to_string()))?;
             for (ts, xs) in recorded {
                 let x = dt.physical(&xs);
                 time.push(ts);
@@ -534,7 +605,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                     w.sample(ts, theta, &channel_values(&mut dt, ts, &x));
                 }
                 if let Some(reason) = w.overdue(solver.t()) {
-                    return Err(ComputeError::failed("transient", reason).into());
+                    return Err(stopped(&solver, reason));
                 }
                 // settled: the first contact at the next propeller angle at the start phase
                 let x = dt.physical(solver.x());
@@ -545,6 +616,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                     p.ice = Some(seq.with_start_angle(angle));
                     p.ice_started = true;
                     p.next_breakpoint = Some(angle);
+                    armed = Some((solver.t(), x[p.dof.0] * p.dof.1, angle));
                     solver.system_changed();
                 }
             }
@@ -554,9 +626,6 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
             Stop::Reached | Stop::Interrupted => {
                 if t_end.is_finite() && solver.t() >= t_end {
                     break;
-                }
-                if !t_end.is_finite() && ice_end.is_none() && solver.t() > 600.0 {
-                    return Err(ComputeError::failed("transient", "the ice sequence did not begin within 600 s").into());
                 }
             }
             Stop::Event(ev) => {
@@ -601,6 +670,11 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                 }
                 solver.system_changed();
             }
+        }
+        // a run that cannot begin or end its ice sequence stops here, within its stated simulated time
+        let theta = dt.propeller.as_ref().map_or(0.0, |p| dt.physical(solver.x())[p.dof.0] * p.dof.1);
+        if let Some(reason) = limits.exceeded(solver.t(), theta, armed, ice_begin, ice_end) {
+            return Err(stopped(&solver, reason));
         }
     }
     let xf = dt.physical(solver.x());
@@ -660,6 +734,78 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
     })
 }
 
+/// The run's step budget and wall-clock budget, validated.
+fn budgets(opts: &TransientOptions) -> Result<(usize, std::time::Duration), Error> {
+    if opts.max_steps == 0 {
+        return Err(InputError::argument("--max-steps", "must be ≥ 1").into());
+    }
+    let wall = std::time::Duration::try_from_secs_f64(opts.max_wall_time)
+        .ok()
+        .filter(|d| !d.is_zero())
+        .ok_or_else(|| InputError::argument("--max-wall-time", format!("must be > 0 s, got {}", opts.max_wall_time)))?;
+    Ok((opts.max_steps, wall))
+}
+
+/// The limits of simulated time of the phases after the run-up: the armed first contact, the sequence, the run.
+struct RunLimits {
+    /// One propeller revolution at the bollard speed \[s\] (∞ without ice).
+    revolution: f64,
+    /// The sequence's length \[rad\].
+    sequence: f64,
+}
+
+impl RunLimits {
+    fn new(model: &Model, opts: &TransientOptions) -> RunLimits {
+        match opts.ice.or(model.ice) {
+            Some(load) => RunLimits {
+                revolution: 1.0 / (load.q_max.bollard_speed_rps * opts.speed_factor),
+                sequence: load.sequence.duration(),
+            },
+            None => RunLimits { revolution: f64::INFINITY, sequence: 0.0 },
+        }
+    }
+
+    /// Why the run must stop at time `t` \[s\] with the propeller at `theta` \[rad\], if it must: `armed` is (time
+    /// \[s\], propeller angle \[rad\], the contact's angle \[rad\]) once the first contact is armed.
+    fn exceeded(
+        &self,
+        t: f64,
+        theta: f64,
+        armed: Option<(f64, f64, f64)>,
+        ice_begin: Option<f64>,
+        ice_end: Option<f64>,
+    ) -> Option<String> {
+        if let (Some((ta, th0, contact)), None) = (armed, ice_begin) {
+            let wait = CONTACT_WAIT_REVOLUTIONS * self.revolution;
+            if t > ta + wait {
+                return Some(format!(
+                    "the ice sequence cannot begin: its first contact, armed at t = {ta:.3} s for propeller angle \
+                     {:.1}°, was not reached within {wait:.2} s ({CONTACT_WAIT_REVOLUTIONS} revolutions at the bollard \
+                     speed): the propeller turned {:.1}° of the {:.1}° to it",
+                    contact.to_degrees(),
+                    (theta - th0).to_degrees(),
+                    (contact - th0).to_degrees()
+                ));
+            }
+        }
+        if let (Some(b), None, Some((_, _, contact))) = (ice_begin, ice_end, armed) {
+            let allowed = SEQUENCE_SLOWDOWN * self.sequence / std::f64::consts::TAU * self.revolution;
+            if t > b + allowed {
+                return Some(format!(
+                    "the ice sequence cannot end: {allowed:.2} s ({SEQUENCE_SLOWDOWN}× its duration at the bollard \
+                     speed) after its first contact at t = {b:.3} s the propeller has milled {:.1}° of its {:.1}° \
+                     (the ice stalls it)",
+                    (theta - contact).to_degrees(),
+                    self.sequence.to_degrees()
+                ));
+            }
+        }
+        (t > MAX_SIMULATED_TIME).then(|| {
+            format!("the simulated time passed its limit of {MAX_SIMULATED_TIME} s before the run could end")
+        })
+    }
+}
+
 /// The wait for a settled run-up before the ice, when there is an ice sequence.
 fn waiter(
     model: &Model,
@@ -690,14 +836,76 @@ fn waiter(
     let speed = names.iter().position(|n| n.0 == speed_name).unwrap_or(0);
     let bollard = load.q_max.bollard_speed_rps * std::f64::consts::TAU;
     let nominal = dt.engine.as_ref().map_or(load.q_max.torque, |(e, _)| e.nominal_torque);
-    Ok(Some(settle::Waiter::new(
-        names,
-        speed,
-        bollard,
-        nominal,
-        earliest,
-        phase + opts.start_offset,
-        tolerance,
-        max_time,
-    )))
+    if max_time > MAX_SETTLING_TIME {
+        return Err(InputError::key(
+            &model.source,
+            "ice.max_settling_time",
+            format!("must be at most {MAX_SETTLING_TIME} s, got {max_time}"),
+        )
+        .into());
+    }
+    if let settle::Earliest::Time(t0) = earliest
+        && t0 > MAX_START_TIME
+    {
+        return Err(InputError::key(
+            &model.source,
+            "ice.start_time",
+            format!("must be at most {MAX_START_TIME} s (the run-up settles within seconds), got {t0}"),
+        )
+        .into());
+    }
+    // the propeller turns only if the engine's set-point does not end at rest
+    let Some((engine, _)) = dt.engine.as_ref().filter(|_| opts.governor) else {
+        return Ok(Some(waiter_for(names, speed, bollard, nominal, earliest, phase, opts, tolerance, max_time)));
+    };
+    let last = engine.schedule.points.last().map_or(0.0, |p| p.1);
+    if last <= 0.0 {
+        return Err(InputError::key(
+            &model.source,
+            "engine.speed_schedule",
+            format!(
+                "the set-point ends at {} rpm: the engine comes to rest, the propeller does not turn and the ice \
+                 sequence cannot begin",
+                crate::model::rad_s_to_rpm(last)
+            ),
+        )
+        .into());
+    }
+    if let settle::Earliest::Angle(a) = earliest {
+        // twice the highest set-point, at the propeller, for the whole settling time: an angle beyond is never reached
+        let top = engine.schedule.points.iter().map(|p| p.1).fold(0.0, f64::max);
+        let node = model.engine.as_ref().map_or(0, |e| e.node);
+        let prop = model.propeller.as_ref().map_or(node, |q| q.node);
+        let ratio = model.speed_ratios[prop] / model.speed_ratios[node];
+        let reach = 2.0 * top * ratio.abs() * max_time;
+        if a.abs() > reach {
+            return Err(InputError::key(
+                &model.source,
+                "ice.start_angle_deg",
+                format!(
+                    "{}° is never reached: the propeller turns at most {:.0}° within max_settling_time = {max_time} s \
+                     (twice the highest set-point speed)",
+                    a.to_degrees(),
+                    reach.to_degrees()
+                ),
+            )
+            .into());
+        }
+    }
+    Ok(Some(waiter_for(names, speed, bollard, nominal, earliest, phase, opts, tolerance, max_time)))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn waiter_for(
+    names: &[(String, &'static str, bool)],
+    speed: usize,
+    bollard: f64,
+    nominal: f64,
+    earliest: settle::Earliest,
+    phase: f64,
+    opts: &TransientOptions,
+    tolerance: f64,
+    max_time: f64,
+) -> settle::Waiter {
+    settle::Waiter::new(names, speed, bollard, nominal, earliest, phase + opts.start_offset, tolerance, max_time)
 }
