@@ -59,6 +59,7 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
             random,
             seed,
             shard,
+            quiet,
             output,
         } => ice_sweep(
             model,
@@ -70,6 +71,7 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
             random,
             seed,
             shard,
+            quiet,
             &(&output).into(),
         ),
         Command::IceMerge { files, output } => ice_merge(&files, &(&output).into()),
@@ -77,7 +79,7 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
         Command::Coupling { coupling, out } => coupling_info(coupling, &(&out).into()),
         Command::Rig { coupling, rig, out } => rig_command(coupling, &rig, &out),
         Command::Calibrate { coupling, fit, out } => calibrate(coupling, &fit, &out),
-        Command::Studies { coupling, out, quick } => studies(coupling, &out, quick),
+        Command::Studies { coupling, out, quick, quiet } => studies(coupling, &out, quick, quiet),
         Command::Beam { length, height, width, youngs_modulus, density, modes, out } => {
             beam(crate::beam::RectangularBeam { length, height, width, youngs_modulus, density }, modes, &(&out).into())
         }
@@ -587,11 +589,12 @@ fn rig_setup(path: &Option<PathBuf>, a: &RigArgs) -> Result<(HydraulicCoupling, 
     Ok((c, RigOptions { amplitude_fraction: amp, rtol, steady_tolerance: steady, ..RigOptions::default() }))
 }
 
-/// Run a rig sweep with a progress bar on stderr.
-fn rig_sweep(c: &HydraulicCoupling, w: &[f64], o: &RigOptions) -> Result<Vec<rig::RigPoint>, Error> {
+/// Run a rig sweep with a progress bar on stderr (hidden with `quiet`; indicatif hides it too when stderr is not a
+/// terminal).
+fn rig_sweep(c: &HydraulicCoupling, w: &[f64], o: &RigOptions, quiet: bool) -> Result<Vec<rig::RigPoint>, Error> {
     use indicatif::{ProgressBar, ProgressStyle};
     use rayon::prelude::*;
-    let bar = ProgressBar::new(w.len() as u64);
+    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(w.len() as u64) };
     if let Ok(style) = ProgressStyle::with_template("rig {bar:30} {pos}/{len} frequencies ({elapsed})") {
         bar.set_style(style);
     }
@@ -613,7 +616,7 @@ fn rig_command(path: Option<PathBuf>, a: &RigArgs, out: &OutputArgs) -> Result<O
         return rig_amplitudes(&c, amps, a, &o, out);
     }
     let w = omegas(&c, &a.omega_rad_s, 12, lim::MAX_RIG_FREQUENCIES)?;
-    let pts = rig_sweep(&c, &w, &o)?;
+    let pts = rig_sweep(&c, &w, &o, a.quiet)?;
     let t = rc::rig_table(&pts);
     let text = format!(
         "{} ({} cells, h = {} mm, C_d·A = {} m², air fraction {}): springs alone {} N·m/rad, with trapped oil {} N·m/rad\n\n{}",
@@ -660,7 +663,9 @@ fn rig_amplitudes(
         )
         .into());
     }
-    eprintln!("rig: {} frequencies × {} amplitudes …", w.len(), amps.len());
+    if !a.quiet {
+        eprintln!("rig: {} frequencies × {} amplitudes …", w.len(), amps.len());
+    }
     let pts = rig::amplitude::amplitude_sweep(c, &w, amps, o)?;
     let tn = c.catalogue.nominal_torque;
     let t = rc::amplitude_table(&pts, tn);
@@ -746,13 +751,15 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
         );
     }
     opts.max_evaluations = a.max_evaluations;
-    let quiet = out.json || !std::io::IsTerminal::is_terminal(&std::io::stderr());
-    eprintln!(
+    let quiet = a.quiet || out.json || !std::io::IsTerminal::is_terminal(&std::io::stderr());
+    if !a.quiet {
+        eprintln!(
         "calibrating {} parameter(s) on {} frequencies: each evaluation is a rig sweep, each Jacobian {} sweeps in parallel …",
         opts.parameters.len(),
         w.len(),
         opts.parameters.len()
     );
+    }
     let progress = |k: usize, cost: f64, dk: f64, dd: f64| {
         if !quiet {
             eprintln!("  evaluation {k:>3}: cost {cost:.4e}, worst |ΔK|/K {:.2} %, worst |Δκ| {dd:.4}", 100.0 * dk);
@@ -778,7 +785,7 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
     finish_check(out, text, rc::calibration_json(&cal), Some(&t), Some(&draw), exit, Some(done.into()), files)
 }
 
-fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Error> {
+fn studies(path: Option<PathBuf>, dir: &Path, quick: bool, quiet: bool) -> Result<Outcome, Error> {
     let c = load_coupling(&path)?;
     let o = RigOptions::default();
     let w = rig::studies::catalogue_frequencies(&c, if quick { 6 } else { 16 });
@@ -795,7 +802,7 @@ fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Er
         tables: vec![rc::parameters_table(&c).render()],
     });
     // frequency sweep against the catalogue (figs 4.8, 4.9)
-    let pts = rig_sweep(&c, &w, &o)?;
+    let pts = rig_sweep(&c, &w, &o, quiet)?;
     let (k, d) =
         rc::rig_plots(&pts, &c.name).map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?;
     let t = rc::rig_table(&pts);
@@ -809,7 +816,7 @@ fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Er
     // loops and chamber states at four frequencies (figs 4.6, 4.7, 4.11–4.14)
     let w0 = c.catalogue.characteristic_frequency;
     let loop_w = [0.1 * w0, 0.3 * w0, w0, 2.0 * w0];
-    let loops = rig_sweep(&c, &loop_w, &o)?;
+    let loops = rig_sweep(&c, &loop_w, &o, quiet)?;
     let mut svgs = vec![svg(rc::loops_plot(&loops, &c.name))?];
     svgs.extend(
         rc::chamber_plots(&loops, &c.name).map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?,
@@ -985,7 +992,7 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
 fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &OutputArgs) -> Result<Outcome, Error> {
     let mut model = load(&path)?;
     let mut opts = ice_setup(&mut model, a)?;
-    opts.progress = Some(run_progress(a.quiet || out.json));
+    opts.progress = Some(run_progress(a.quiet));
     let r = crate::transient::run(&model, &opts);
     if let Some(bar) = opts.progress.take() {
         bar.finish_and_clear();
@@ -1059,10 +1066,11 @@ fn ice_sweep(
     random: usize,
     seed: u64,
     shard: Option<String>,
+    quiet: bool,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
     use crate::transient::CouplingChoice;
-    use crate::transient::sweep::{SweepSpec, run_sweep};
+    use crate::transient::sweep::{SweepSpec, run_sweep_with};
     let model = load(&path)?;
     let params = model
         .ice_params
@@ -1137,17 +1145,18 @@ fn ice_sweep(
     let total = classes.len() * cases.len() * speed_factors.len() * start_angles_deg.len() * couplings.len() + random;
     if total > lim::MAX_SWEEP_CASES {
         return Err(InputError::argument(
-            "--random",
+            "--classes × --cases × --speed-factors × --start-angles-deg × --couplings + --random",
             format!(
-                "the sweep has {total} cases (--classes × --cases × --speed-factors × --start-angles-deg × --couplings \
-                 + --random), above the bound {}",
+                "the sweep has {total} cases, above the bound of {} cases (each is a time-domain run); split the study \
+                 into several sweeps",
                 lim::MAX_SWEEP_CASES
             ),
         )
         .into());
     }
     let spec = SweepSpec { classes, cases, speed_factors, start_angles_deg, couplings, random, seed };
-    let result = run_sweep(&model, &spec, shard, &TransientOptions::default())?;
+    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+    let result = run_sweep_with(&model, &spec, shard, &TransientOptions::default(), bar)?;
     let t = rt::sweep_table(&result);
     finish(out, t.render(), &result, Some(&t), None, 0)
 }

@@ -88,7 +88,7 @@ pub fn count(option: &str, value: usize, max: usize, what: &str) -> Result<usize
 pub fn list_len<T>(option: &str, list: &[T], max: usize) -> Result<(), Error> {
     if list.is_empty() || list.len() > max {
         return Err(
-            InputError::argument(option, format!("give 1 … {max} values, got {} (the bound)", list.len())).into()
+            InputError::argument(option, format!("give 1 … {max} values (the bound), got {}", list.len())).into()
         );
     }
     Ok(())

@@ -96,6 +96,9 @@ pub struct RigArgs {
     /// 0.01,0.1,0.3,1), at the --omega-rad-s frequencies (default 0.1, 0.5 and 1.0·ω0).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub amplitudes: Option<Vec<f64>>,
+    /// No progress on stderr (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Options of the calibration.
@@ -139,6 +142,9 @@ pub struct CalibrateArgs {
     /// Write the calibrated coupling file to FILE (the input with the fitted values marked as fitted).
     #[arg(long, value_name = "FILE")]
     pub write: Option<PathBuf>,
+    /// No progress on stderr (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Options of the transient ice analysis.
@@ -391,6 +397,9 @@ pub enum Command {
         /// Fewer frequencies (quick look).
         #[arg(long)]
         quick: bool,
+        /// No progress on stderr (it is also hidden when stderr is not a terminal).
+        #[arg(long)]
+        quiet: bool,
     },
     /// Transient ice analysis: run-up, the rules' ice sequence, peak torques, linear versus nonlinear.
     #[command(after_help = "Example:\n  torvib ice --class IA --case 2 --coupling linear --out ice-case-2")]
@@ -438,6 +447,9 @@ pub enum Command {
         /// Run only shard I of N (cases with index ≡ I mod N), e.g. `--shard 3/16`.
         #[arg(long)]
         shard: Option<String>,
+        /// No progress on stderr (it is also hidden when stderr is not a terminal).
+        #[arg(long)]
+        quiet: bool,
         /// Output options: `--json`, `--csv FILE`.
         #[command(flatten)]
         output: TableArgs,

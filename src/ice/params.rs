@@ -16,7 +16,9 @@
 //!
 //! `start_time` and `start_angle_deg` give the *earliest* start: the time domain (`crate::transient`) runs the
 //! drive train up until it has settled (see [`DEFAULT_SETTLING_TOLERANCE`]) and then lets the first blade
-//! contact come when the propeller angle is ≡ `start_angle_deg` (0 with `start_time`) modulo 360°.
+//! contact come when the propeller angle is ≡ `start_angle_deg` (0 with `start_time`) modulo 360°. A model
+//! file must give one of the two (checked when the model is loaded); [`IceParams::build`] alone accepts neither,
+//! for the frequency-domain uses of the load.
 //!
 //! The propeller's dimensions (D, d, P0.7, t0.7) come from the model's `[propeller]` section, the
 //! number of blades and the rated speed from `[operating]`; [`IceParams::build`] takes them as

@@ -528,6 +528,14 @@ impl Validator<'_> {
         ratios: &[f64],
         _raw: &ModelFile,
     ) -> R<crate::ice::IceLoad> {
+        // the time domain needs to know when the sequence may begin; a silent default hid a model's missing key
+        if params.start_time.is_none() && params.start_angle_deg.is_none() {
+            return Err(self.err(
+                "ice.start_time",
+                "missing: give `start_time` [s] or `start_angle_deg` [deg] (one of the two is required: the earliest \
+                 first contact)",
+            ));
+        }
         let p =
             propeller.as_ref().ok_or_else(|| self.err("propeller", "missing: the [ice] load needs the propeller"))?;
         let o =

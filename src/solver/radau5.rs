@@ -659,7 +659,6 @@ impl Radau5 {
         if err.is_finite() { err } else { 1e10 }
     }
 
-    /// Step attempts until one is accepted. Returns whether the step ended at `t_stop`.
     /// The life-long budgets: step attempts (the counter is already incremented for this attempt) and wall-clock
     /// time since creation.
     fn check_budgets(&self) -> Result<(), SolverError> {
@@ -681,6 +680,7 @@ impl Radau5 {
         Ok(())
     }
 
+    /// Step attempts until one is accepted. Returns whether the step ended at `t_stop`.
     fn advance(&mut self, sys: &mut dyn OdeSystem, t_stop: f64) -> Result<bool, SolverError> {
         let fixed = self.opts.fixed_step;
         let nit = self.opts.max_newton_iter;

@@ -147,12 +147,25 @@ pub fn cases(spec: &SweepSpec, blades: u32) -> Vec<SweepCase> {
     out
 }
 
-/// Run the cases of shard `(index, count)` in parallel.
+/// Run the cases of shard `(index, count)` in parallel, with a case counter on stderr (indicatif hides it when
+/// stderr is not a terminal).
 pub fn run_sweep(
     model: &Model,
     spec: &SweepSpec,
     shard: (usize, usize),
     base: &TransientOptions,
+) -> Result<SweepOutput, Error> {
+    run_sweep_with(model, spec, shard, base, indicatif::ProgressBar::new(0))
+}
+
+/// [`run_sweep`] counting the cases on `bar` (e.g. [`indicatif::ProgressBar::hidden`] for `--quiet`). Every case
+/// has the step and wall-clock budgets of `base`.
+pub fn run_sweep_with(
+    model: &Model,
+    spec: &SweepSpec,
+    shard: (usize, usize),
+    base: &TransientOptions,
+    bar: indicatif::ProgressBar,
 ) -> Result<SweepOutput, Error> {
     let params = model
         .ice_params
@@ -161,7 +174,7 @@ pub fn run_sweep(
     let blades = model.operating.as_ref().and_then(|o| o.blades).unwrap_or(1);
     let all = cases(spec, blades);
     let mine: Vec<&SweepCase> = all.iter().filter(|c| c.index % shard.1 == shard.0).collect();
-    let bar = indicatif::ProgressBar::new(mine.len() as u64);
+    bar.set_length(mine.len() as u64);
     if let Ok(style) =
         indicatif::ProgressStyle::with_template("ice sweep {bar:30} {pos}/{len} cases ({elapsed}, eta {eta})")
     {
@@ -181,6 +194,8 @@ pub fn run_sweep(
                 start_angle: None,
                 start_offset: c.start_angle_deg.to_radians(),
                 speed_factor: c.speed_factor,
+                // the cases run in parallel: one counter of cases, not one spinner each
+                progress: None,
                 ..base.clone()
             };
             let r = run(model, &opts)?;
@@ -223,6 +238,8 @@ pub fn fingerprint(model: &Model, spec: &SweepSpec, base: &TransientOptions) -> 
     for (_, c) in &mut canonical.physical_couplings {
         c.source.clear();
     }
+    // the progress display is no part of the sweep's identity (its Debug text holds the display's state)
+    let base = TransientOptions { progress: None, ..base.clone() };
     let text = format!("torvib {}\n{canonical:?}\n{spec:?}\n{base:?}", env!("CARGO_PKG_VERSION"));
     // FNV-1a 64: offset basis and prime from the FNV reference (Fowler, Noll, Vo; IETF draft-eastlake-fnv)
     let hash =
