@@ -59,6 +59,8 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
             random,
             seed,
             shard,
+            max_steps,
+            max_wall_time,
             quiet,
             output,
         } => ice_sweep(
@@ -71,6 +73,7 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
             random,
             seed,
             shard,
+            (max_steps, max_wall_time),
             quiet,
             &(&output).into(),
         ),
@@ -917,13 +920,7 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
     let min_rtol = if coupling == CouplingChoice::Hydraulic { lim::MIN_RTOL_HYDRAULIC } else { lim::MIN_RTOL };
     let rtol = lim::tolerance("--rtol", a.rtol, (min_rtol, lim::MAX_RTOL))?;
     let max_steps = lim::count("--max-steps", a.max_steps, lim::MAX_STEP_BUDGET, "steps")?;
-    if !(a.max_wall_time > 0.0 && a.max_wall_time <= lim::MAX_WALL_TIME) {
-        return Err(InputError::argument(
-            "--max-wall-time",
-            format!("must lie in (0, {}] s, got {}", lim::MAX_WALL_TIME, a.max_wall_time),
-        )
-        .into());
-    }
+    wall_time_arg(a.max_wall_time)?;
     if let Some(n) = a.cells {
         let n = lim::count("--cells", n, lim::MAX_CELLS, "cells")?;
         for (_, h) in &mut model.physical_couplings {
@@ -1040,6 +1037,15 @@ fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &Out
     finish_check(out, text, doc, Some(&peaks), Some(&draw), 0, None, files)
 }
 
+/// `--max-wall-time` [s], in (0, [`lim::MAX_WALL_TIME`]].
+fn wall_time_arg(v: f64) -> Result<f64, Error> {
+    if !(v > 0.0 && v <= lim::MAX_WALL_TIME) {
+        return Err(InputError::argument("--max-wall-time", format!("must lie in (0, {}] s, got {v}", lim::MAX_WALL_TIME))
+            .into());
+    }
+    Ok(v)
+}
+
 /// A spinner on stderr showing a time-domain run's phase, simulated time and steps (hidden with `--quiet`; indicatif
 /// hides it too when stderr is not a terminal).
 fn run_progress(quiet: bool) -> indicatif::ProgressBar {
@@ -1066,6 +1072,7 @@ fn ice_sweep(
     random: usize,
     seed: u64,
     shard: Option<String>,
+    (max_steps, max_wall_time): (usize, f64),
     quiet: bool,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
@@ -1156,7 +1163,12 @@ fn ice_sweep(
     }
     let spec = SweepSpec { classes, cases, speed_factors, start_angles_deg, couplings, random, seed };
     let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
-    let result = run_sweep_with(&model, &spec, shard, &TransientOptions::default(), bar)?;
+    let base = TransientOptions {
+        max_steps: lim::count("--max-steps", max_steps, lim::MAX_STEP_BUDGET, "steps")?,
+        max_wall_time: wall_time_arg(max_wall_time)?,
+        ..TransientOptions::default()
+    };
+    let result = run_sweep_with(&model, &spec, shard, &base, bar)?;
     let t = rt::sweep_table(&result);
     finish(out, t.render(), &result, Some(&t), None, 0)
 }

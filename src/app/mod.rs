@@ -447,6 +447,12 @@ pub enum Command {
         /// Run only shard I of N (cases with index ≡ I mod N), e.g. `--shard 3/16`.
         #[arg(long)]
         shard: Option<String>,
+        /// Step budget of each case's run (solver step attempts); once spent, exit 1 with the solver statistics.
+        #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_STEPS)]
+        max_steps: usize,
+        /// Wall-clock budget of each case's run [s]; once spent, exit 1 with the solver statistics.
+        #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_WALL_TIME)]
+        max_wall_time: f64,
         /// No progress on stderr (it is also hidden when stderr is not a terminal).
         #[arg(long)]
         quiet: bool,

@@ -224,7 +224,8 @@ pub fn run_point_from(
     let options = Radau5Options {
         rtol: Tolerance::Scalar(opts.rtol),
         atol: Tolerance::Scalar(1e-3 * opts.rtol),
-        max_steps: opts.max_steps.max(1),
+        // the run's budget holds over every cycle's call together (the life-long budget fires first)
+        max_steps: usize::MAX,
         step_budget: Some(opts.max_steps.max(1)),
         wall_time_budget: Some(wall.ok_or_else(|| {
             ComputeError::failed("rig", format!("max_wall_time must be > 0 s, got {}", opts.max_wall_time))

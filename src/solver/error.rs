@@ -116,7 +116,7 @@ pub enum SolverError {
     /// The step budget over the solver's life ([`Radau5Options::step_budget`]) was spent.
     ///
     /// [`Radau5Options::step_budget`]: crate::solver::Radau5Options::step_budget
-    #[error("step budget spent: {budget} step attempts taken and t = {t} reached")]
+    #[error("step budget spent: {budget} step attempts taken, t = {t:.6} s reached")]
     StepBudget {
         /// Time reached, s.
         t: f64,
@@ -127,7 +127,7 @@ pub enum SolverError {
     /// The wall-clock budget ([`Radau5Options::wall_time_budget`]) was spent.
     ///
     /// [`Radau5Options::wall_time_budget`]: crate::solver::Radau5Options::wall_time_budget
-    #[error("wall-clock budget spent: {elapsed:.1} s of {budget:.1} s and t = {t} reached")]
+    #[error("wall-clock budget spent: {elapsed:.2} s of {budget} s, t = {t:.6} s reached")]
     WallTimeBudget {
         /// Time reached, s.
         t: f64,

@@ -512,8 +512,9 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
     let options = Radau5Options {
         rtol: Tolerance::Scalar(opts.rtol),
         atol: Tolerance::Vector(dt.atol.iter().map(|a| a * opts.rtol / 1e-6).collect()),
-        // the run's budgets hold over every call together; one call may use all of it
-        max_steps,
+        // the run's budgets hold over every call together; one call may use all of it (the life-long budget
+        // fires first and names itself)
+        max_steps: usize::MAX,
         step_budget: Some(max_steps),
         wall_time_budget: Some(wall),
         ..Radau5Options::default()

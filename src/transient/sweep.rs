@@ -198,7 +198,24 @@ pub fn run_sweep_with(
                 progress: None,
                 ..base.clone()
             };
-            let r = run(model, &opts)?;
+            let r = run(model, &opts).map_err(|e| match e {
+                // a stopped case names itself: which of the sweep's runs could not finish
+                Error::Compute(crate::error::ComputeError::Stopped { context, reason, t, steps, rejected, jacobians, lu }) => {
+                    Error::Compute(crate::error::ComputeError::Stopped {
+                        context: format!(
+                            "{context} of sweep case {} ({} case {}, speed × {}, start {}°, {} coupling)",
+                            c.index, c.class, c.case, c.speed_factor, c.start_angle_deg, c.coupling
+                        ),
+                        reason,
+                        t,
+                        steps,
+                        rejected,
+                        jacobians,
+                        lu,
+                    })
+                }
+                other => other,
+            })?;
             bar.inc(1);
             Ok(SweepRow {
                 case: (*c).clone(),
@@ -238,8 +255,14 @@ pub fn fingerprint(model: &Model, spec: &SweepSpec, base: &TransientOptions) -> 
     for (_, c) in &mut canonical.physical_couplings {
         c.source.clear();
     }
-    // the progress display is no part of the sweep's identity (its Debug text holds the display's state)
-    let base = TransientOptions { progress: None, ..base.clone() };
+    // the progress display is no part of the sweep's identity (its Debug text holds the display's state), nor
+    // are the budgets: they change no result, they only end a run that cannot finish
+    let base = TransientOptions {
+        progress: None,
+        max_steps: super::DEFAULT_MAX_STEPS,
+        max_wall_time: super::DEFAULT_MAX_WALL_TIME,
+        ..base.clone()
+    };
     let text = format!("torvib {}\n{canonical:?}\n{spec:?}\n{base:?}", env!("CARGO_PKG_VERSION"));
     // FNV-1a 64: offset basis and prime from the FNV reference (Fowler, Noll, Vo; IETF draft-eastlake-fnv)
     let hash =
