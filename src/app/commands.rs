@@ -757,11 +757,11 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
     let quiet = a.quiet || out.json || !std::io::IsTerminal::is_terminal(&std::io::stderr());
     if !a.quiet {
         eprintln!(
-        "calibrating {} parameter(s) on {} frequencies: each evaluation is a rig sweep, each Jacobian {} sweeps in parallel …",
-        opts.parameters.len(),
-        w.len(),
-        opts.parameters.len()
-    );
+            "calibrating {} parameter(s) on {} frequencies: each evaluation is a rig sweep, each Jacobian {} sweeps in parallel …",
+            opts.parameters.len(),
+            w.len(),
+            opts.parameters.len()
+        );
     }
     let progress = |k: usize, cost: f64, dk: f64, dd: f64| {
         if !quiet {
@@ -1040,8 +1040,11 @@ fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &Out
 /// `--max-wall-time` [s], in (0, [`lim::MAX_WALL_TIME`]].
 fn wall_time_arg(v: f64) -> Result<f64, Error> {
     if !(v > 0.0 && v <= lim::MAX_WALL_TIME) {
-        return Err(InputError::argument("--max-wall-time", format!("must lie in (0, {}] s, got {v}", lim::MAX_WALL_TIME))
-            .into());
+        return Err(InputError::argument(
+            "--max-wall-time",
+            format!("must lie in (0, {}] s, got {v}", lim::MAX_WALL_TIME),
+        )
+        .into());
     }
     Ok(v)
 }
@@ -1095,8 +1098,9 @@ fn ice_sweep(
         }
     }
     if random > lim::MAX_SWEEP_LIST {
-        return Err(InputError::argument("--random", format!("must be at most {}, got {random}", lim::MAX_SWEEP_LIST))
-            .into());
+        return Err(
+            InputError::argument("--random", format!("must be at most {}, got {random}", lim::MAX_SWEEP_LIST)).into()
+        );
     }
     let classes = match classes {
         Some(l) => l
@@ -1122,8 +1126,9 @@ fn ice_sweep(
     for &a in &start_angles_deg {
         // a phase: 0 … 360° covers every start; larger angles only lose precision in the phase arithmetic
         if !(a.is_finite() && (0.0..=360.0).contains(&a)) {
-            return Err(InputError::argument("--start-angles-deg", format!("each must lie in 0 … 360 [deg], got {a}"))
-                .into());
+            return Err(
+                InputError::argument("--start-angles-deg", format!("each must lie in 0 … 360 [deg], got {a}")).into()
+            );
         }
     }
     let couplings = couplings

@@ -267,7 +267,12 @@ pub fn run_point_from(
                     ControlFlow::Continue(())
                 })
                 .map_err(|e| {
-                    ComputeError::stopped(format!("rig at ω = {omega} rad/s"), e.to_string(), solver.t(), solver.stats())
+                    ComputeError::stopped(
+                        format!("rig at ω = {omega} rad/s"),
+                        e.to_string(),
+                        solver.t(),
+                        solver.stats(),
+                    )
                 })?;
             match stop {
                 Stop::Reached | Stop::Interrupted => break,

@@ -520,9 +520,8 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
         ..Radau5Options::default()
     };
     let mut solver = Radau5::new(&dt, 0.0, &x0, options).map_err(compute("transient: solver setup"))?;
-    let stopped = |s: &Radau5, reason: String| -> Error {
-        ComputeError::stopped("transient", reason, s.t(), s.stats()).into()
-    };
+    let stopped =
+        |s: &Radau5, reason: String| -> Error { ComputeError::stopped("transient", reason, s.t(), s.stats()).into() };
     let limits = RunLimits::new(model, opts);
     // end time: the ice sequence's end is known once it starts (its duration in angle at the bollard speed is
     // only an estimate before): integrate to a provisional end and extend
@@ -801,9 +800,8 @@ impl RunLimits {
                 ));
             }
         }
-        (t > MAX_SIMULATED_TIME).then(|| {
-            format!("the simulated time passed its limit of {MAX_SIMULATED_TIME} s before the run could end")
-        })
+        (t > MAX_SIMULATED_TIME)
+            .then(|| format!("the simulated time passed its limit of {MAX_SIMULATED_TIME} s before the run could end"))
     }
 }
 

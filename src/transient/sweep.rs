@@ -200,20 +200,26 @@ pub fn run_sweep_with(
             };
             let r = run(model, &opts).map_err(|e| match e {
                 // a stopped case names itself: which of the sweep's runs could not finish
-                Error::Compute(crate::error::ComputeError::Stopped { context, reason, t, steps, rejected, jacobians, lu }) => {
-                    Error::Compute(crate::error::ComputeError::Stopped {
-                        context: format!(
-                            "{context} of sweep case {} ({} case {}, speed × {}, start {}°, {} coupling)",
-                            c.index, c.class, c.case, c.speed_factor, c.start_angle_deg, c.coupling
-                        ),
-                        reason,
-                        t,
-                        steps,
-                        rejected,
-                        jacobians,
-                        lu,
-                    })
-                }
+                Error::Compute(crate::error::ComputeError::Stopped {
+                    context,
+                    reason,
+                    t,
+                    steps,
+                    rejected,
+                    jacobians,
+                    lu,
+                }) => Error::Compute(crate::error::ComputeError::Stopped {
+                    context: format!(
+                        "{context} of sweep case {} ({} case {}, speed × {}, start {}°, {} coupling)",
+                        c.index, c.class, c.case, c.speed_factor, c.start_angle_deg, c.coupling
+                    ),
+                    reason,
+                    t,
+                    steps,
+                    rejected,
+                    jacobians,
+                    lu,
+                }),
                 other => other,
             })?;
             bar.inc(1);
