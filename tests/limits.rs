@@ -279,10 +279,12 @@ fn simulated_times_beyond_their_stated_limits_are_refused() {
     let path = reference_with("late.toml", |t| t.replace("start_time = 6.0", &late));
     assert_fails(&["ice", &path], 2, &["ice.start_time", &transient::MAX_START_TIME.to_string()]);
     // the stated limits fit within the run's limit of simulated time
-    assert!(
-        transient::MAX_START_TIME + transient::MAX_SETTLING_TIME + transient::MAX_AFTER_ICE
-            < transient::MAX_SIMULATED_TIME
-    );
+    const {
+        assert!(
+            transient::MAX_START_TIME + transient::MAX_SETTLING_TIME + transient::MAX_AFTER_ICE
+                < transient::MAX_SIMULATED_TIME
+        )
+    };
 }
 
 // ---- the integrator ---------------------------------------------------------------------------------------------

@@ -735,8 +735,12 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
             if !(r.is_finite() && r > 0.05 && r <= 10.0) {
                 return Err(InputError::argument("--to-ratio", format!("must lie in (0.05, 10], got {r}")).into());
             }
-            if !(2..=200).contains(&a.points) {
-                return Err(InputError::argument("--points", format!("must be 2 … 200, got {}", a.points)).into());
+            if !(2..=lim::MAX_RIG_FREQUENCIES).contains(&a.points) {
+                return Err(InputError::argument(
+                    "--points",
+                    format!("must be 2 … {} (rig runs per evaluation), got {}", lim::MAX_RIG_FREQUENCIES, a.points),
+                )
+                .into());
             }
             rig::calibrate::default_grid(&c, r, a.points)
         }

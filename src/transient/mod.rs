@@ -20,7 +20,7 @@ pub use system::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, Propelle
 /// half a minute of work; a run that needs more is not converging, and ends with exit 1 and its statistics.
 pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
 
-/// Default wall-clock budget of one time-domain run \[s\]: the reference case takes 0.15 s in release and a few
+/// Default wall-clock budget of one time-domain run \[s\]: the reference case takes ≈ 0.9 s in release (run-up to the settled start included) and a few
 /// seconds in the dev profile; five minutes leaves room for slow machines and tight tolerances while a run that
 /// cannot finish still ends, with exit 1 and its statistics.
 pub const DEFAULT_MAX_WALL_TIME: f64 = 300.0;
