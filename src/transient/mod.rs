@@ -16,13 +16,13 @@ use std::ops::ControlFlow;
 pub use system::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
 
 /// Default step budget of one time-domain run (step attempts, every phase together): 100× the ≈ 9 600 steps of
-/// the reference ICE-1A case (36-cell hydraulic coupling, rtol 1e-6), which at ≈ 30 µs a step (release) is about
-/// half a minute of work; a run that needs more is not converging, and ends with exit 1 and its statistics.
+/// the reference ICE-1A case (36-cell hydraulic coupling, rtol 1e-6), which at ≈ 0.1 ms a step (release) is a
+/// minute or two of work; a run that needs more is not converging, and ends with exit 1 and its statistics.
 pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
 
-/// Default wall-clock budget of one time-domain run \[s\]: the reference case takes ≈ 0.9 s in release (run-up to the settled start included) and a few
-/// seconds in the dev profile; five minutes leaves room for slow machines and tight tolerances while a run that
-/// cannot finish still ends, with exit 1 and its statistics.
+/// Default wall-clock budget of one time-domain run \[s\]: the reference case takes ≈ 0.9 s in release (the
+/// run-up to the settled start included) and a few seconds in the dev profile; five minutes leaves room for slow
+/// machines and tight tolerances while a run that cannot finish still ends, with exit 1 and its statistics.
 pub const DEFAULT_MAX_WALL_TIME: f64 = 300.0;
 
 /// Latest earliest start of the ice (`ice.start_time`) \[s\]: a run-up settles within seconds; a later start
