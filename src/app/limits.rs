@@ -70,7 +70,8 @@ pub const SETTLING_TOLERANCE_RANGE: (f64, f64) = (1e-9, 0.5);
 /// own accuracy at the fit's tolerances (rtol 1e-6, steady 1e-5) dominates; above 1 the target says nothing.
 pub const CALIBRATION_TOLERANCE_RANGE: (f64, f64) = (1e-4, 1.0);
 
-/// Largest step budget of a time-domain run (`--max-steps`): 100× the default ([`crate::transient::DEFAULT_MAX_STEPS`]).
+/// Largest step budget of a time-domain run (`--max-steps`): 20× the default ([`crate::transient::DEFAULT_MAX_STEPS`]),
+/// about an hour of work; the wall-clock budget ([`MAX_WALL_TIME`]) bounds it in time anyway.
 pub const MAX_STEP_BUDGET: usize = 100_000_000;
 
 /// Largest wall-clock budget of a time-domain run (`--max-wall-time`) \[s\]: one day.

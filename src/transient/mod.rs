@@ -15,10 +15,11 @@ pub use settle::Settling;
 use std::ops::ControlFlow;
 pub use system::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
 
-/// Default step budget of one time-domain run (step attempts, every phase together): 100× the ≈ 9 600 steps of
-/// the reference ICE-1A case (36-cell hydraulic coupling, rtol 1e-6), which at ≈ 0.1 ms a step (release) is a
-/// minute or two of work; a run that needs more is not converging, and ends with exit 1 and its statistics.
-pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
+/// Default step budget of one time-domain run (step attempts, every phase together): the reference ICE-1A case
+/// needs ≈ 9 600 steps, the dearest run the tests make (12 cells resting on the twist limiter through a 28 s
+/// run-up) 1.01 million (≈ 30 s in release); five million is room for that and more, ≈ 2–3 minutes of work at
+/// ≈ 30–40 µs a step, and a run that needs more is not converging: it ends with exit 1 and its statistics.
+pub const DEFAULT_MAX_STEPS: usize = 5_000_000;
 
 /// Default wall-clock budget of one time-domain run \[s\]: the reference case takes ≈ 0.9 s in release (the
 /// run-up to the settled start included) and a few seconds in the dev profile; five minutes leaves room for slow
