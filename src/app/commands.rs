@@ -1,5 +1,6 @@
 //! The commands behind the CLI.
 
+use super::limits as lim;
 use super::output::Staged;
 use super::{CalibrateArgs, Cli, Command, IceArgs, OutputArgs, RigArgs};
 use crate::assembly::Assembly;
@@ -58,6 +59,9 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
             random,
             seed,
             shard,
+            max_steps,
+            max_wall_time,
+            quiet,
             output,
         } => ice_sweep(
             model,
@@ -69,6 +73,8 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
             random,
             seed,
             shard,
+            (max_steps, max_wall_time),
+            quiet,
             &(&output).into(),
         ),
         Command::IceMerge { files, output } => ice_merge(&files, &(&output).into()),
@@ -76,7 +82,7 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
         Command::Coupling { coupling, out } => coupling_info(coupling, &(&out).into()),
         Command::Rig { coupling, rig, out } => rig_command(coupling, &rig, &out),
         Command::Calibrate { coupling, fit, out } => calibrate(coupling, &fit, &out),
-        Command::Studies { coupling, out, quick } => studies(coupling, &out, quick),
+        Command::Studies { coupling, out, quick, quiet } => studies(coupling, &out, quick, quiet),
         Command::Beam { length, height, width, youngs_modulus, density, modes, out } => {
             beam(crate::beam::RectangularBeam { length, height, width, youngs_modulus, density }, modes, &(&out).into())
         }
@@ -114,10 +120,7 @@ fn speed(model: &Model, speed_rpm: Option<f64>) -> Result<f64, Error> {
 }
 
 fn count_arg(count: Option<usize>) -> Result<Option<usize>, Error> {
-    if count == Some(0) {
-        return Err(InputError::argument("--count", "must be ≥ 1").into());
-    }
-    Ok(count)
+    count.map(|k| lim::count("--count", k, lim::MAX_MODE_COUNT, "modes")).transpose()
 }
 
 /// Refuse a result with a NaN or an infinity in it, naming the field: no such number is printed or written.
@@ -222,6 +225,7 @@ fn speed_grid(from_rpm: f64, to_rpm: f64, steps: usize) -> Result<Vec<f64>, Erro
     if steps < 2 {
         return Err(InputError::argument("--steps", format!("must be ≥ 2, got {steps}")).into());
     }
+    lim::count("--steps", steps, lim::MAX_SPEED_STEPS, "speeds")?;
     if to_rpm <= from_rpm {
         return Err(
             InputError::argument("--to-rpm", format!("must exceed --from-rpm = {from_rpm}, got {to_rpm}")).into()
@@ -265,6 +269,7 @@ fn campbell_data(
     let speeds = speed_grid(from, to, steps)?;
     let lines = match orders {
         Some(list) => {
+            lim::list_len("--orders", &list, lim::MAX_ORDER_LINES)?;
             let mut l = Vec::new();
             for o in list {
                 let o = finite_arg("--orders", o, f64::MIN_POSITIVE)?;
@@ -363,9 +368,7 @@ fn response(
         InputError::argument("--input", format!("`{input}` is not a node (nodes: {})", known.join(", ")))
     })?;
     let o = asm.output_or_error("--output", output)?.clone();
-    if points == 0 {
-        return Err(InputError::argument("--points", "must be ≥ 1").into());
-    }
+    lim::count("--points", points, lim::MAX_RESPONSE_POINTS, "frequencies")?;
     let speed = speed(&model, speed_rpm)?;
     let (lo, hi) = match (from_hz, to_hz) {
         (Some(a), Some(b)) => (a, b),
@@ -484,12 +487,10 @@ fn load_coupling(path: &Option<PathBuf>) -> Result<HydraulicCoupling, Error> {
 }
 
 /// Frequencies from `--omega-rad-s`, or `points` log-spaced from 0.05·ω0 to 2·ω0 [rad/s].
-fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize) -> Result<Vec<f64>, Error> {
+fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize, max: usize) -> Result<Vec<f64>, Error> {
     match list {
         Some(l) => {
-            if l.is_empty() {
-                return Err(InputError::argument("--omega-rad-s", "give at least one frequency").into());
-            }
+            lim::list_len("--omega-rad-s", l, max)?;
             let w0 = c.catalogue.characteristic_frequency;
             let [lo, hi] = crate::coupling::catalogue::FREQUENCY_RATIO_RANGE;
             l.iter()
@@ -517,7 +518,7 @@ fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize) -> Resu
 
 fn catalogue(path: Option<PathBuf>, list: Option<Vec<f64>>, out: &OutputArgs) -> Result<Outcome, Error> {
     let c = load_coupling(&path)?;
-    let w = omegas(&c, &list, 20)?;
+    let w = omegas(&c, &list, 20, lim::MAX_CATALOGUE_FREQUENCIES)?;
     let t = rc::catalogue_table(&c, &w);
     let draw = || {
         use crate::report::plot::{Series, Style, line_chart, stack};
@@ -569,10 +570,7 @@ fn coupling_info(path: Option<PathBuf>, out: &OutputArgs) -> Result<Outcome, Err
 fn rig_setup(path: &Option<PathBuf>, a: &RigArgs) -> Result<(HydraulicCoupling, RigOptions), Error> {
     let mut c = load_coupling(path)?;
     if let Some(n) = a.cells {
-        if n == 0 {
-            return Err(InputError::argument("--cells", "must be ≥ 1").into());
-        }
-        c = c.with_cells(n);
+        c = c.with_cells(lim::count("--cells", n, lim::MAX_CELLS, "cells")?);
     }
     if let Some(cd) = a.discharge_coefficient {
         if !(cd.is_finite() && (0.0..=1.0).contains(&cd)) {
@@ -589,16 +587,17 @@ fn rig_setup(path: &Option<PathBuf>, a: &RigArgs) -> Result<(HydraulicCoupling, 
         c.spring_height_calibrated = false;
     }
     let amp = finite_arg("--amplitude-fraction", a.amplitude_fraction, f64::MIN_POSITIVE)?;
-    let rtol = finite_arg("--rtol", a.rtol, 1e-14)?;
-    let steady = finite_arg("--steady-tolerance", a.steady_tolerance, 1e-14)?;
+    let rtol = lim::tolerance("--rtol", a.rtol, (lim::MIN_RTOL, lim::MAX_RTOL))?;
+    let steady = lim::tolerance("--steady-tolerance", a.steady_tolerance, lim::STEADY_TOLERANCE_RANGE)?;
     Ok((c, RigOptions { amplitude_fraction: amp, rtol, steady_tolerance: steady, ..RigOptions::default() }))
 }
 
-/// Run a rig sweep with a progress bar on stderr.
-fn rig_sweep(c: &HydraulicCoupling, w: &[f64], o: &RigOptions) -> Result<Vec<rig::RigPoint>, Error> {
+/// Run a rig sweep with a progress bar on stderr (hidden with `quiet`; indicatif hides it too when stderr is not a
+/// terminal).
+fn rig_sweep(c: &HydraulicCoupling, w: &[f64], o: &RigOptions, quiet: bool) -> Result<Vec<rig::RigPoint>, Error> {
     use indicatif::{ProgressBar, ProgressStyle};
     use rayon::prelude::*;
-    let bar = ProgressBar::new(w.len() as u64);
+    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(w.len() as u64) };
     if let Ok(style) = ProgressStyle::with_template("rig {bar:30} {pos}/{len} frequencies ({elapsed})") {
         bar.set_style(style);
     }
@@ -619,8 +618,8 @@ fn rig_command(path: Option<PathBuf>, a: &RigArgs, out: &OutputArgs) -> Result<O
     if let Some(amps) = &a.amplitudes {
         return rig_amplitudes(&c, amps, a, &o, out);
     }
-    let w = omegas(&c, &a.omega_rad_s, 12)?;
-    let pts = rig_sweep(&c, &w, &o)?;
+    let w = omegas(&c, &a.omega_rad_s, 12, lim::MAX_RIG_FREQUENCIES)?;
+    let pts = rig_sweep(&c, &w, &o, a.quiet)?;
     let t = rc::rig_table(&pts);
     let text = format!(
         "{} ({} cells, h = {} mm, C_d·A = {} m², air fraction {}): springs alone {} N·m/rad, with trapped oil {} N·m/rad\n\n{}",
@@ -657,10 +656,19 @@ fn rig_amplitudes(
         }
     }
     let w = match &a.omega_rad_s {
-        Some(_) => omegas(c, &a.omega_rad_s, 3)?,
+        Some(_) => omegas(c, &a.omega_rad_s, 3, lim::MAX_RIG_FREQUENCIES)?,
         None => rig::amplitude::default_frequencies(c),
     };
-    eprintln!("rig: {} frequencies × {} amplitudes …", w.len(), amps.len());
+    if w.len() * amps.len() > lim::MAX_RIG_RUNS {
+        return Err(InputError::argument(
+            "--amplitudes",
+            format!("{} amplitudes × {} frequencies exceed {} rig runs", amps.len(), w.len(), lim::MAX_RIG_RUNS),
+        )
+        .into());
+    }
+    if !a.quiet {
+        eprintln!("rig: {} frequencies × {} amplitudes …", w.len(), amps.len());
+    }
     let pts = rig::amplitude::amplitude_sweep(c, &w, amps, o)?;
     let tn = c.catalogue.nominal_torque;
     let t = rc::amplitude_table(&pts, tn);
@@ -720,37 +728,45 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
         }
     }
     let w = match &a.omega_rad_s {
-        Some(_) => omegas(&c, &a.omega_rad_s, 11)?,
+        Some(_) => omegas(&c, &a.omega_rad_s, 11, lim::MAX_RIG_FREQUENCIES)?,
         None => {
             // the catalogue formulas are published to a few ω0; beyond 10·ω0 the rig would only measure the limiter
             let r = a.to_ratio;
             if !(r.is_finite() && r > 0.05 && r <= 10.0) {
                 return Err(InputError::argument("--to-ratio", format!("must lie in (0.05, 10], got {r}")).into());
             }
-            if !(2..=200).contains(&a.points) {
-                return Err(InputError::argument("--points", format!("must be 2 … 200, got {}", a.points)).into());
+            if !(2..=lim::MAX_RIG_FREQUENCIES).contains(&a.points) {
+                return Err(InputError::argument(
+                    "--points",
+                    format!("must be 2 … {} (rig runs per evaluation), got {}", lim::MAX_RIG_FREQUENCIES, a.points),
+                )
+                .into());
             }
             rig::calibrate::default_grid(&c, r, a.points)
         }
     };
     opts.rig.amplitude_fraction = finite_arg("--amplitude-fraction", a.amplitude_fraction, f64::MIN_POSITIVE)?;
-    opts.rig.rtol = finite_arg("--rtol", a.rtol, 1e-14)?;
-    opts.rig.steady_tolerance = finite_arg("--steady-tolerance", a.steady_tolerance, 1e-14)?;
-    opts.stiffness_tolerance = finite_arg("--stiffness-tolerance", a.stiffness_tolerance, f64::MIN_POSITIVE)?;
-    opts.damping_tolerance = finite_arg("--damping-tolerance", a.damping_tolerance, f64::MIN_POSITIVE)?;
+    opts.rig.rtol = lim::tolerance("--rtol", a.rtol, (lim::MIN_RTOL, lim::MAX_RTOL))?;
+    opts.rig.steady_tolerance = lim::tolerance("--steady-tolerance", a.steady_tolerance, lim::STEADY_TOLERANCE_RANGE)?;
+    opts.stiffness_tolerance =
+        lim::tolerance("--stiffness-tolerance", a.stiffness_tolerance, lim::CALIBRATION_TOLERANCE_RANGE)?;
+    opts.damping_tolerance =
+        lim::tolerance("--damping-tolerance", a.damping_tolerance, lim::CALIBRATION_TOLERANCE_RANGE)?;
     if !(1..=10_000).contains(&a.max_evaluations) {
         return Err(
             InputError::argument("--max-evaluations", format!("must be 1 … 10000, got {}", a.max_evaluations)).into()
         );
     }
     opts.max_evaluations = a.max_evaluations;
-    let quiet = out.json || !std::io::IsTerminal::is_terminal(&std::io::stderr());
-    eprintln!(
-        "calibrating {} parameter(s) on {} frequencies: each evaluation is a rig sweep, each Jacobian {} sweeps in parallel …",
-        opts.parameters.len(),
-        w.len(),
-        opts.parameters.len()
-    );
+    let quiet = a.quiet || out.json || !std::io::IsTerminal::is_terminal(&std::io::stderr());
+    if !a.quiet {
+        eprintln!(
+            "calibrating {} parameter(s) on {} frequencies: each evaluation is a rig sweep, each Jacobian {} sweeps in parallel …",
+            opts.parameters.len(),
+            w.len(),
+            opts.parameters.len()
+        );
+    }
     let progress = |k: usize, cost: f64, dk: f64, dd: f64| {
         if !quiet {
             eprintln!("  evaluation {k:>3}: cost {cost:.4e}, worst |ΔK|/K {:.2} %, worst |Δκ| {dd:.4}", 100.0 * dk);
@@ -776,7 +792,7 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
     finish_check(out, text, rc::calibration_json(&cal), Some(&t), Some(&draw), exit, Some(done.into()), files)
 }
 
-fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Error> {
+fn studies(path: Option<PathBuf>, dir: &Path, quick: bool, quiet: bool) -> Result<Outcome, Error> {
     let c = load_coupling(&path)?;
     let o = RigOptions::default();
     let w = rig::studies::catalogue_frequencies(&c, if quick { 6 } else { 16 });
@@ -793,7 +809,7 @@ fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Er
         tables: vec![rc::parameters_table(&c).render()],
     });
     // frequency sweep against the catalogue (figs 4.8, 4.9)
-    let pts = rig_sweep(&c, &w, &o)?;
+    let pts = rig_sweep(&c, &w, &o, quiet)?;
     let (k, d) =
         rc::rig_plots(&pts, &c.name).map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?;
     let t = rc::rig_table(&pts);
@@ -807,7 +823,7 @@ fn studies(path: Option<PathBuf>, dir: &Path, quick: bool) -> Result<Outcome, Er
     // loops and chamber states at four frequencies (figs 4.6, 4.7, 4.11–4.14)
     let w0 = c.catalogue.characteristic_frequency;
     let loop_w = [0.1 * w0, 0.3 * w0, w0, 2.0 * w0];
-    let loops = rig_sweep(&c, &loop_w, &o)?;
+    let loops = rig_sweep(&c, &loop_w, &o, quiet)?;
     let mut svgs = vec![svg(rc::loops_plot(&loops, &c.name))?];
     svgs.extend(
         rc::chamber_plots(&loops, &c.name).map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?,
@@ -897,11 +913,20 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
     };
     let speed_factor = finite_arg("--speed-factor", a.speed_factor, f64::MIN_POSITIVE)?;
     let after = finite_arg("--after", a.after, 0.0)?;
-    let rtol = finite_arg("--rtol", a.rtol, 1e-12)?;
+    if after > crate::transient::MAX_AFTER_ICE {
+        return Err(InputError::argument(
+            "--after",
+            format!("must be at most {} s, got {after}", crate::transient::MAX_AFTER_ICE),
+        )
+        .into());
+    }
+    // the hydraulic coupling's oil states reach their rounding floor sooner than the linear train
+    let min_rtol = if coupling == CouplingChoice::Hydraulic { lim::MIN_RTOL_HYDRAULIC } else { lim::MIN_RTOL };
+    let rtol = lim::tolerance("--rtol", a.rtol, (min_rtol, lim::MAX_RTOL))?;
+    let max_steps = lim::count("--max-steps", a.max_steps, lim::MAX_STEP_BUDGET, "steps")?;
+    wall_time_arg(a.max_wall_time)?;
     if let Some(n) = a.cells {
-        if n == 0 {
-            return Err(InputError::argument("--cells", "must be ≥ 1").into());
-        }
+        let n = lim::count("--cells", n, lim::MAX_CELLS, "cells")?;
         // the catalogue data scale with the physical model: the linear comparison sees the same coupling
         *model = model.with_cells(n);
     }
@@ -932,10 +957,23 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
         )
         .into());
     }
-    let settling_tolerance =
-        a.settling_tolerance.map(|v| finite_arg("--settling-tolerance", v, f64::MIN_POSITIVE)).transpose()?;
-    let max_settling_time =
-        a.max_settling_time.map(|v| finite_arg("--max-settling-time", v, f64::MIN_POSITIVE)).transpose()?;
+    let settling_tolerance = a
+        .settling_tolerance
+        .map(|v| lim::tolerance("--settling-tolerance", v, lim::SETTLING_TOLERANCE_RANGE))
+        .transpose()?;
+    let max_settling_time = a
+        .max_settling_time
+        .map(|v| {
+            let v = finite_arg("--max-settling-time", v, f64::MIN_POSITIVE)?;
+            if v > crate::transient::MAX_SETTLING_TIME {
+                return Err(Error::from(InputError::argument(
+                    "--max-settling-time",
+                    format!("must be at most {} s, got {v}", crate::transient::MAX_SETTLING_TIME),
+                )));
+            }
+            Ok(v)
+        })
+        .transpose()?;
     Ok(TransientOptions {
         coupling,
         condition,
@@ -945,14 +983,21 @@ fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> 
         ice,
         settling_tolerance,
         max_settling_time,
+        max_steps,
+        max_wall_time: a.max_wall_time,
         ..TransientOptions::default()
     })
 }
 
 fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &OutputArgs) -> Result<Outcome, Error> {
     let mut model = load(&path)?;
-    let opts = ice_setup(&mut model, a)?;
-    let r = crate::transient::run(&model, &opts)?;
+    let mut opts = ice_setup(&mut model, a)?;
+    opts.progress = Some(run_progress(a.quiet));
+    let r = crate::transient::run(&model, &opts);
+    if let Some(bar) = opts.progress.take() {
+        bar.finish_and_clear();
+    }
+    let r = r?;
     let cmp = if a.no_linear {
         None
     } else {
@@ -995,6 +1040,33 @@ fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &Out
     finish_check(out, text, doc, Some(&peaks), Some(&draw), 0, None, files)
 }
 
+/// `--max-wall-time` [s], in (0, [`lim::MAX_WALL_TIME`]].
+fn wall_time_arg(v: f64) -> Result<f64, Error> {
+    if !(v > 0.0 && v <= lim::MAX_WALL_TIME) {
+        return Err(InputError::argument(
+            "--max-wall-time",
+            format!("must lie in (0, {}] s, got {v}", lim::MAX_WALL_TIME),
+        )
+        .into());
+    }
+    Ok(v)
+}
+
+/// A spinner on stderr showing a time-domain run's phase, simulated time and steps (hidden with `--quiet`; indicatif
+/// hides it too when stderr is not a terminal).
+fn run_progress(quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    if let Ok(style) = indicatif::ProgressStyle::with_template("ice {spinner} {msg} ({elapsed})") {
+        bar.set_style(style);
+    }
+    // ticks from its own thread: a sign of life even while one step is slow
+    bar.enable_steady_tick(std::time::Duration::from_millis(250));
+    bar
+}
+
 #[allow(clippy::too_many_arguments)]
 fn ice_sweep(
     path: Option<PathBuf>,
@@ -1006,15 +1078,33 @@ fn ice_sweep(
     random: usize,
     seed: u64,
     shard: Option<String>,
+    (max_steps, max_wall_time): (usize, f64),
+    quiet: bool,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
     use crate::transient::CouplingChoice;
-    use crate::transient::sweep::{SweepSpec, run_sweep};
+    use crate::transient::sweep::{SweepSpec, run_sweep_with};
     let model = load(&path)?;
     let params = model
         .ice_params
         .clone()
         .ok_or_else(|| InputError::key(&model.source, "ice", "missing: a sweep needs an [ice] section"))?;
+    for (option, len) in [
+        ("--classes", classes.as_ref().map(Vec::len)),
+        ("--cases", cases.as_ref().map(Vec::len)),
+        ("--speed-factors", speed_factors.as_ref().map(Vec::len)),
+        ("--start-angles-deg", start_angles_deg.as_ref().map(Vec::len)),
+        ("--couplings", couplings.as_ref().map(Vec::len)),
+    ] {
+        if let Some(n) = len {
+            lim::count(option, n, lim::MAX_SWEEP_LIST, "values")?;
+        }
+    }
+    if random > lim::MAX_SWEEP_LIST {
+        return Err(
+            InputError::argument("--random", format!("must be at most {}, got {random}", lim::MAX_SWEEP_LIST)).into()
+        );
+    }
     let classes = match classes {
         Some(l) => l
             .iter()
@@ -1037,7 +1127,12 @@ fn ice_sweep(
     }
     let start_angles_deg = start_angles_deg.unwrap_or(vec![0.0]);
     for &a in &start_angles_deg {
-        finite_arg("--start-angles-deg", a, 0.0)?;
+        // a phase: 0 … 360° covers every start; larger angles only lose precision in the phase arithmetic
+        if !(a.is_finite() && (0.0..=360.0).contains(&a)) {
+            return Err(
+                InputError::argument("--start-angles-deg", format!("each must lie in 0 … 360 [deg], got {a}")).into()
+            );
+        }
     }
     let couplings = couplings
         .unwrap_or(vec!["hydraulic".into()])
@@ -1062,8 +1157,26 @@ fn ice_sweep(
             (i, n)
         }
     };
+    let total = classes.len() * cases.len() * speed_factors.len() * start_angles_deg.len() * couplings.len() + random;
+    if total > lim::MAX_SWEEP_CASES {
+        return Err(InputError::argument(
+            "--classes × --cases × --speed-factors × --start-angles-deg × --couplings + --random",
+            format!(
+                "the sweep has {total} cases, above the bound of {} cases (each is a time-domain run); split the study \
+                 into several sweeps",
+                lim::MAX_SWEEP_CASES
+            ),
+        )
+        .into());
+    }
     let spec = SweepSpec { classes, cases, speed_factors, start_angles_deg, couplings, random, seed };
-    let result = run_sweep(&model, &spec, shard, &TransientOptions::default())?;
+    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+    let base = TransientOptions {
+        max_steps: lim::count("--max-steps", max_steps, lim::MAX_STEP_BUDGET, "steps")?,
+        max_wall_time: wall_time_arg(max_wall_time)?,
+        ..TransientOptions::default()
+    };
+    let result = run_sweep_with(&model, &spec, shard, &base, bar)?;
     let t = rt::sweep_table(&result);
     finish(out, t.render(), &result, Some(&t), None, 0)
 }

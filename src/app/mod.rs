@@ -5,6 +5,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod commands;
+pub mod limits;
 mod output;
 
 use clap::{Args, Parser, Subcommand};
@@ -95,6 +96,9 @@ pub struct RigArgs {
     /// 0.01,0.1,0.3,1), at the --omega-rad-s frequencies (default 0.1, 0.5 and 1.0·ω0).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub amplitudes: Option<Vec<f64>>,
+    /// No progress on stderr (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Options of the calibration.
@@ -138,6 +142,9 @@ pub struct CalibrateArgs {
     /// Write the calibrated coupling file to FILE (the input with the fitted values marked as fitted).
     #[arg(long, value_name = "FILE")]
     pub write: Option<PathBuf>,
+    /// No progress on stderr (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Options of the transient ice analysis.
@@ -181,6 +188,15 @@ pub struct IceArgs {
     /// Simulated time after the earliest start allowed for settling, then exit 1 [s]; default the model's, else 150.
     #[arg(long)]
     pub max_settling_time: Option<f64>,
+    /// Step budget of the run (solver step attempts); once spent, exit 1 with the solver statistics.
+    #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_STEPS)]
+    pub max_steps: usize,
+    /// Wall-clock budget of the run [s]; once spent, exit 1 with the solver statistics.
+    #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_WALL_TIME)]
+    pub max_wall_time: f64,
+    /// No progress on stderr (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// The commands.
@@ -381,6 +397,9 @@ pub enum Command {
         /// Fewer frequencies (quick look).
         #[arg(long)]
         quick: bool,
+        /// No progress on stderr (it is also hidden when stderr is not a terminal).
+        #[arg(long)]
+        quiet: bool,
     },
     /// Transient ice analysis: run-up, the rules' ice sequence, peak torques, linear versus nonlinear.
     #[command(after_help = "Example:\n  torvib ice --class IA --case 2 --coupling linear --out ice-case-2")]
@@ -428,6 +447,15 @@ pub enum Command {
         /// Run only shard I of N (cases with index ≡ I mod N), e.g. `--shard 3/16`.
         #[arg(long)]
         shard: Option<String>,
+        /// Step budget of each case's run (solver step attempts); once spent, exit 1 with the solver statistics.
+        #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_STEPS)]
+        max_steps: usize,
+        /// Wall-clock budget of each case's run [s]; once spent, exit 1 with the solver statistics.
+        #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_WALL_TIME)]
+        max_wall_time: f64,
+        /// No progress on stderr (it is also hidden when stderr is not a terminal).
+        #[arg(long)]
+        quiet: bool,
         /// Output options: `--json`, `--csv FILE`.
         #[command(flatten)]
         output: TableArgs,
