@@ -12,10 +12,10 @@
 
 mod common;
 
+use torvib::assembly::Assembly;
 use torvib::linear::modes::undamped_modes;
 use torvib::linear::{ModeOptions, UndampedMode, modes};
 use torvib::model::Model;
-use torvib::assembly::Assembly;
 
 /// The bound on every eigenpair's relative residual [-].
 const RESIDUAL_BOUND: f64 = 1e-10;

@@ -42,9 +42,13 @@ pub fn modes_tables(asm: &Assembly, m: &Modes) -> (Table, Table) {
 }
 
 /// The three nodes with the largest angles, e.g. "flange +1.000, engine -0.030, propeller -4.6e-4".
+///
+/// Ordered by the size as printed (four significant digits), ties in model order: the equal angles of a
+/// rigid-body mode always list the same way, whatever the last bits of the eigenvector.
 fn shape_summary(asm: &Assembly, shape: &[f64]) -> String {
+    let printed = |v: f64| crate::model::round_significant(v.abs(), 4);
     let mut idx: Vec<usize> = (0..shape.len()).collect();
-    idx.sort_by(|&a, &b| shape[b].abs().total_cmp(&shape[a].abs()));
+    idx.sort_by(|&a, &b| printed(shape[b]).total_cmp(&printed(shape[a])));
     idx.iter()
         .take(3)
         .map(|&i| format!("{} {}", asm.model.nodes[i].name, signed(shape[i])))
