@@ -8,7 +8,7 @@
 //! - for valid models, every eigenpair the library returns meets the residual tolerance, recomputed here from
 //!   K, M and the vector.
 //!
-//! The number of cases per property is 24 by default (the CI run); `PROPTEST_CASES=2000 cargo test --release
+//! The number of cases per property is 64 by default (the CI run, ≈ 5 s); `PROPTEST_CASES=2000 cargo test --release
 //! --test properties` runs a longer search.
 
 use proptest::prelude::*;
@@ -28,7 +28,7 @@ const TIME_BOUND: Duration = Duration::from_secs(60);
 const MEMORY_BOUND_KIB: u64 = 4 * 1024 * 1024;
 
 fn config() -> Config {
-    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(24);
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64);
     Config { cases, failure_persistence: Some(Box::new(FileFailurePersistence::Off)), ..Config::default() }
 }
 
