@@ -1,7 +1,7 @@
-//! Speed target of issue 5: the README's main-job command, `torvib report --out DIR` for the bundled
+//! Speed targets of issues 5 and 9: the README's main-job command, `torvib report --out DIR` for the bundled
 //! reference drive train (modes, Campbell, margin, forced response, the coupling rig at 10 frequencies with
 //! hysteresis loops, ice cases 1–4 with the hydraulic and the linear coupling and the linear frequency-domain
-//! answers, the plots and the HTML page) — target 30 s in release on 2 cores. The whole process is timed, as a
+//! answers, the plots and the HTML page) — target 30 s (issue 5), 10 s (issue 9) in release on 2 cores. The whole process is timed, as a
 //! user meets it.
 
 use criterion::{Criterion, criterion_group, criterion_main};
