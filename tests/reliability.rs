@@ -87,6 +87,8 @@ fn a_wrong_type_inside_a_coupling_names_the_innermost_key() {
 #[test]
 fn numbers_in_messages_are_short() {
     // the smallest normal double as a bound, and a 300-digit input
+    // a bound computed from the coupling (1e-3·ω0 with ω0 = 690 rad/s) prints as 0.69, not 0.6900000000000001
+    assert_input_error(&["catalogue", "--omega-rad-s", "0.1"], &["--omega-rad-s", "0.69 … 13800 rad/s"]);
     let err = assert_input_error(&["ice-sweep", "--speed-factors", "0"], &["--speed-factors"]);
     assert!(longest_digit_run(&err) <= 17, "long number in: {err}");
     let tiny = format!("0.{}1", "0".repeat(299));

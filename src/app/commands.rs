@@ -502,8 +502,8 @@ fn omegas(c: &HydraulicCoupling, list: &Option<Vec<f64>>, points: usize, max: us
                             "--omega-rad-s",
                             format!(
                                 "must lie in {} … {} rad/s ({lo} … {hi}·ω0 of this coupling), got {}",
-                                crate::error::short(lo * w0),
-                                crate::error::short(hi * w0),
+                                crate::error::short(crate::model::round_significant(lo * w0, 6)),
+                                crate::error::short(crate::model::round_significant(hi * w0, 6)),
                                 crate::error::short(w)
                             ),
                         )
