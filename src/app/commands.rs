@@ -2,7 +2,7 @@
 
 use super::limits as lim;
 use super::output::Staged;
-use super::{CalibrateArgs, Cli, Command, IceArgs, OutputArgs, RigArgs};
+use super::{CalibrateArgs, Cli, Command, ConditionArg, CouplingArg, IceArgs, OutputArgs, RigArgs};
 use crate::assembly::Assembly;
 use crate::coupling::hydraulic::{self, HydraulicCoupling};
 use crate::error::{Error, InputError};
@@ -885,31 +885,19 @@ fn studies(path: Option<PathBuf>, dir: &Path, quick: bool, quiet: bool) -> Resul
 /// Transient options from the ice arguments (and the ice load for a class/case override).
 fn ice_setup(model: &mut Model, a: &IceArgs) -> Result<TransientOptions, Error> {
     use crate::transient::{CouplingChoice, PropellerCondition};
-    let coupling = match a.coupling.as_str() {
-        "hydraulic" => CouplingChoice::Hydraulic,
-        "linear" => CouplingChoice::Linear {
+    let coupling = match a.coupling {
+        CouplingArg::Hydraulic => CouplingChoice::Hydraulic,
+        CouplingArg::Linear => CouplingChoice::Linear {
             reference_frequency: finite_arg(
                 "--linear-damping-frequency",
                 a.linear_damping_frequency,
                 f64::MIN_POSITIVE,
             )?,
         },
-        other => {
-            return Err(
-                InputError::argument("--coupling", format!("must be `hydraulic` or `linear`, got `{other}`")).into()
-            );
-        }
     };
-    let condition = match a.condition.as_str() {
-        "bollard" => PropellerCondition::Bollard,
-        "open-water" => PropellerCondition::OpenWater,
-        other => {
-            return Err(InputError::argument(
-                "--condition",
-                format!("must be `bollard` or `open-water`, got `{other}`"),
-            )
-            .into());
-        }
+    let condition = match a.condition {
+        ConditionArg::Bollard => PropellerCondition::Bollard,
+        ConditionArg::OpenWater => PropellerCondition::OpenWater,
     };
     let speed_factor = finite_arg("--speed-factor", a.speed_factor, f64::MIN_POSITIVE)?;
     let after = finite_arg("--after", a.after, 0.0)?;
@@ -1074,7 +1062,7 @@ fn ice_sweep(
     cases: Option<Vec<u32>>,
     speed_factors: Option<Vec<f64>>,
     start_angles_deg: Option<Vec<f64>>,
-    couplings: Option<Vec<String>>,
+    couplings: Option<Vec<CouplingArg>>,
     random: usize,
     seed: u64,
     shard: Option<String>,
@@ -1134,17 +1122,16 @@ fn ice_sweep(
             );
         }
     }
-    let couplings = couplings
-        .unwrap_or(vec!["hydraulic".into()])
+    let couplings: Vec<CouplingChoice> = couplings
+        .unwrap_or(vec![CouplingArg::Hydraulic])
         .iter()
-        .map(|c| match c.as_str() {
-            "hydraulic" => Ok(CouplingChoice::Hydraulic),
-            "linear" => {
-                Ok(CouplingChoice::Linear { reference_frequency: crate::transient::COUPLING_REF_DAMPING_FREQUENCY })
+        .map(|c| match c {
+            CouplingArg::Hydraulic => CouplingChoice::Hydraulic,
+            CouplingArg::Linear => {
+                CouplingChoice::Linear { reference_frequency: crate::transient::COUPLING_REF_DAMPING_FREQUENCY }
             }
-            other => Err(InputError::argument("--couplings", format!("`{other}` is not hydraulic or linear"))),
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect();
     let shard = match shard {
         None => (0, 1),
         Some(s) => {

@@ -8,8 +8,26 @@ mod commands;
 pub mod limits;
 mod output;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
+
+/// The coupling model of a time-domain run (`--coupling`, `--couplings`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CouplingArg {
+    /// The physical hydraulic model (the catalogue coupling's `physical_model`).
+    Hydraulic,
+    /// The classic linear coupling: C_Tstat with the catalogue's damping at one frequency.
+    Linear,
+}
+
+/// The propeller law's condition (`--condition`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ConditionArg {
+    /// Bollard pull (the ice rules' design condition).
+    Bollard,
+    /// Open water.
+    OpenWater,
+}
 
 pub use commands::run;
 
@@ -158,8 +176,8 @@ pub struct IceArgs {
     #[arg(long)]
     pub case: Option<u32>,
     /// Coupling model: hydraulic (the physical model) or linear (C_Tstat, damping at 43 rad/s).
-    #[arg(long, default_value = "hydraulic")]
-    pub coupling: String,
+    #[arg(long, value_enum, default_value = "hydraulic")]
+    pub coupling: CouplingArg,
     /// Damping frequency of the linear coupling [rad/s].
     #[arg(long, default_value_t = crate::transient::COUPLING_REF_DAMPING_FREQUENCY)]
     pub linear_damping_frequency: f64,
@@ -167,8 +185,8 @@ pub struct IceArgs {
     #[arg(long)]
     pub cells: Option<usize>,
     /// Propeller law: bollard or open-water.
-    #[arg(long, default_value = "bollard")]
-    pub condition: String,
+    #[arg(long, value_enum, default_value = "bollard")]
+    pub condition: ConditionArg,
     /// Set-point speeds scaled by this factor.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed_factor: f64,
@@ -436,8 +454,8 @@ pub enum Command {
         #[arg(long, value_delimiter = ',')]
         start_angles_deg: Option<Vec<f64>>,
         /// Couplings: hydraulic, linear (comma separated; default hydraulic).
-        #[arg(long, value_delimiter = ',')]
-        couplings: Option<Vec<String>>,
+        #[arg(long, value_enum, value_delimiter = ',')]
+        couplings: Option<Vec<CouplingArg>>,
         /// Additional random cases.
         #[arg(long, default_value_t = 0)]
         random: usize,
