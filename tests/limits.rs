@@ -5,10 +5,9 @@
 
 mod common;
 
-use common::temp_file;
-use std::io::Read;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use common::{run_guarded, temp_file};
+use std::process::Command;
+use std::time::Duration;
 use torvib::app::limits as lim;
 use torvib::transient;
 
@@ -26,44 +25,10 @@ struct Run {
 
 /// Run torvib with `args`; kill it and fail the test if it has not ended within [`GUARD`].
 fn guarded(args: &[&str]) -> Run {
-    let started = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_torvib"))
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start torvib");
-    // read both pipes while waiting: a full pipe must not stall the child
-    let mut out = child.stdout.take().unwrap();
-    let mut err = child.stderr.take().unwrap();
-    let t_out = std::thread::spawn(move || {
-        let mut s = String::new();
-        out.read_to_string(&mut s).ok();
-        s
-    });
-    let t_err = std::thread::spawn(move || {
-        let mut s = String::new();
-        err.read_to_string(&mut s).ok();
-        s
-    });
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("wait for torvib") {
-            break status;
-        }
-        if started.elapsed() > GUARD {
-            child.kill().ok();
-            child.wait().ok();
-            panic!("torvib {args:?} ran longer than {GUARD:?}: killed (a hang)");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    Run {
-        code: status.code().unwrap_or(-1),
-        stdout: t_out.join().unwrap(),
-        stderr: t_err.join().unwrap(),
-        elapsed: started.elapsed(),
-    }
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_torvib"));
+    cmd.args(args);
+    let r = run_guarded(cmd, GUARD).unwrap_or_else(|e| panic!("torvib {args:?}: {e}"));
+    Run { code: r.code.unwrap_or(-1), stdout: r.stdout, stderr: r.stderr, elapsed: r.elapsed }
 }
 
 /// The run ended with `code` and a one-line error on stderr holding every needle.

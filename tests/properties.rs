@@ -11,12 +11,14 @@
 //! The number of cases per property is 64 by default (the CI run, ≈ 5 s); `PROPTEST_CASES=2000 cargo test --release
 //! --test properties` runs a longer search.
 
+mod common;
+
+use common::run_guarded;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
-use std::io::Read;
 use std::path::PathBuf;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
+use std::time::Duration;
 use torvib::assembly::Assembly;
 use torvib::linear::{ModeOptions, modes};
 use torvib::model::Model;
@@ -43,43 +45,14 @@ fn scratch(name: &str, text: &str) -> PathBuf {
 /// Run the binary under the time and memory bounds; (exit status, stdout, stderr). A run that overruns a bound
 /// or dies by a signal fails the property.
 fn run(args: &[String]) -> Result<(i32, String, String), TestCaseError> {
-    let mut child = Command::new("sh")
-        .arg("-c")
+    let mut cmd = Command::new("sh");
+    cmd.arg("-c")
         .arg(format!("ulimit -v {MEMORY_BOUND_KIB}; exec \"$0\" \"$@\""))
         .arg(env!("CARGO_BIN_EXE_torvib"))
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn torvib");
-    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
-    let reader = std::thread::spawn(move || {
-        let mut s = Vec::new();
-        drop(out.read_to_end(&mut s));
-        s
-    });
-    let err_reader = std::thread::spawn(move || {
-        let mut s = Vec::new();
-        drop(err.read_to_end(&mut s));
-        s
-    });
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        if start.elapsed() > TIME_BOUND {
-            drop(child.kill());
-            drop(child.wait());
-            return Err(TestCaseError::fail(format!("{args:?}: still running after {TIME_BOUND:?}")));
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    };
-    let stdout = String::from_utf8_lossy(&reader.join().unwrap()).into_owned();
-    let stderr = String::from_utf8_lossy(&err_reader.join().unwrap()).into_owned();
-    let code = status.code().ok_or_else(|| TestCaseError::fail(format!("{args:?}: killed by a signal: {stderr}")))?;
-    Ok((code, stdout, stderr))
+        .args(args);
+    let r = run_guarded(cmd, TIME_BOUND).map_err(|e| TestCaseError::fail(format!("{args:?}: {e}")))?;
+    let code = r.code.ok_or_else(|| TestCaseError::fail(format!("{args:?}: killed by a signal: {}", r.stderr)))?;
+    Ok((code, r.stdout, r.stderr))
 }
 
 /// The invariants of every run: exit 0/1/2, no panic, finite numbers, an error line on exit 2.

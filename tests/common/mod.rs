@@ -30,3 +30,50 @@ pub fn two_inertia(j1: f64, j2: f64, k: f64, c: f64, extra: &str) -> String {
          [[shaft]]\nname = 's'\nfrom = 'a'\nto = 'b'\nstiffness = {k}\ndamping = {c}\n{extra}"
     )
 }
+
+/// What a run under [`run_guarded`] gave.
+pub struct Guarded {
+    /// Exit status; `None` when a signal ended the process.
+    pub code: Option<i32>,
+    /// Standard output.
+    pub stdout: String,
+    /// Standard error.
+    pub stderr: String,
+    /// Wall-clock time of the run.
+    pub elapsed: std::time::Duration,
+}
+
+/// Run `cmd` with both pipes read while it runs (a full pipe must not stall it); kill it and return `Err`
+/// if it has not ended within `limit` (a hang).
+pub fn run_guarded(mut cmd: Command, limit: std::time::Duration) -> Result<Guarded, String> {
+    use std::io::Read;
+    use std::process::Stdio;
+    let started = std::time::Instant::now();
+    let mut child = cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("start");
+    let read = |mut p: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut s = Vec::new();
+            drop(p.read_to_end(&mut s));
+            String::from_utf8_lossy(&s).into_owned()
+        })
+    };
+    let t_out = read(Box::new(child.stdout.take().unwrap()));
+    let t_err = read(Box::new(child.stderr.take().unwrap()));
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if started.elapsed() > limit {
+            drop(child.kill());
+            drop(child.wait());
+            return Err(format!("still running after {limit:?}: killed (a hang)"));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    };
+    Ok(Guarded {
+        code: status.code(),
+        stdout: t_out.join().unwrap(),
+        stderr: t_err.join().unwrap(),
+        elapsed: started.elapsed(),
+    })
+}
