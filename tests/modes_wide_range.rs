@@ -264,8 +264,6 @@ fn free_chains_over_15_decades_match_sturm_bisection_to_1e_13_dense_path() {
 fn lanczos_path_450_dof_chains_over_15_decades_match_sturm_to_1e_12_with_residuals_below_1e_10() {
     // n = 450 > DENSE_LIMIT (400): sparse Cholesky shift-invert Lanczos, 12 lowest modes. Inertias over 15
     // decades, stiffnesses wandering over 15 decades along the chain with neighbours within 10^0.5 of each other.
-    // Known limit: with neighbours up to 10^1 apart a 450-DOF free chain of this generator leaves one soft pair
-    // at 1.04e-10 (the assembled K, rounded at k_ii = Σ k_e, is then too far off for the refinement to converge)
     let mut rng = Rng(0x5151_2727_abab_3939);
     let mut worst = Worst::default();
     for grounded in [true, false] {
@@ -275,6 +273,52 @@ fn lanczos_path_450_dof_chains_over_15_decades_match_sturm_to_1e_12_with_residua
         }
     }
     println!("Lanczos: {worst:?}");
+}
+
+#[test]
+fn dense_path_400_dof_chains_with_neighbouring_springs_1e5_apart_match_sturm_to_1e_12() {
+    // the assembled K rounds k_ii = k_stiff + k_soft to ε·k_stiff: a grounding spring that moved the softest
+    // eigenvalues of such chains by up to 94 % and mixed them with the rigid-body mode (measured before the
+    // element-wise correction of the shift-inverted solves; residuals were at 1e-17 all the same)
+    let mut rng = Rng(0x5151_2727_abab_3939);
+    let mut worst = Worst::default();
+    for grounded in [true, false] {
+        for n in [150, 400] {
+            let chain = Chain::random(&mut rng, n, grounded, 5.0);
+            // measured: 1.3e-13 here, 3.6e-13 the worst of 48 such chains
+            check_chain(&chain, 12, 1e-12, &mut worst);
+        }
+    }
+    println!("dense, walk 5: {worst:?}");
+}
+
+#[test]
+fn lanczos_path_keeps_residuals_below_1e_10_with_neighbouring_springs_up_to_1e5_apart() {
+    // issue 10: with neighbours up to 10× apart a 450-DOF free chain exited 1 (residual 2.09e-9 at pair 3).
+    // Known limit, stated in the README: on this path the softest frequencies of such chains can still be off
+    // by up to 7e-2 relative (measured against Sturm, 1 000 DOFs, neighbours 10× apart) with residuals below
+    // 1e-10 — the normwise residual does not see the assembled K's rounding.
+    let mut rng = Rng(0x5151_2727_abab_3939);
+    let mut worst = 0.0f64;
+    for (n, walk) in [(450, 1.0), (450, 5.0), (1000, 2.0)] {
+        for grounded in [true, false] {
+            for _ in 0..3 {
+                let chain = Chain::random(&mut rng, n, grounded, walk);
+                let found = undamped_modes(&chain.assembly(), 12, &ModeOptions::default())
+                    .unwrap_or_else(|e| panic!("n {n}, walk {walk}, grounded {grounded}: {e}"));
+                assert_eq!(found.len(), 12);
+                for (j, mode) in found.iter().enumerate() {
+                    let (recomputed, _) = chain.residuals(mode);
+                    assert!(
+                        mode.residual <= RESIDUAL_BOUND && recomputed <= RESIDUAL_BOUND,
+                        "mode {j}: {recomputed:e}"
+                    );
+                    worst = worst.max(recomputed);
+                }
+            }
+        }
+    }
+    println!("Lanczos, walks 1–5: worst recomputed residual {worst:e}");
 }
 
 /// Relative frequency agreement with Sturm on the Lanczos path [-] (measured: 1.9e-15).

@@ -8,6 +8,10 @@
 //! - sparse: Lanczos with full M-reorthogonalisation on the sparse Cholesky of K + σM, extended until the
 //!   wanted Ritz pairs converge.
 //!
+//! Both factorisations hold the assembled K + σM, whose k_ii = Σ k_e is rounded; when the caller gives the
+//! elements' K·x ([`Elementwise`]), every shift-inverted solve is corrected to it by conjugate gradients that
+//! the factorisation preconditions (`Shifted::solve`), so the operator is the elements' one.
+//!
 //! σ is a fifth of the lowest non-zero eigenvalue, estimated by short Lanczos probes (the scale of the
 //! spectrum, not of one DOF's k_ii/m_ii). Every flexible pair is then refined by Newton steps on the pencil
 //! whose residual is built from the caller's element forces ([`Elementwise`]): the assembled K is rounded
@@ -86,10 +90,18 @@ pub fn lowest(
     let d = inverse_sqrt_diagonal(pattern, m);
     let (ks, ms) = (scale(pattern, k, &d), scale(pattern, m, &d));
     let sigma = spectral_shift(pattern, &ks, &ms, count)?;
+    let dd = &d;
+    let scaled_apply = elements.map(|e| {
+        move |y: &[f64]| -> Vec<f64> {
+            let x: Vec<f64> = y.iter().zip(dd).map(|(yi, di)| yi * di).collect();
+            (e.apply)(&x).iter().zip(dd).map(|(fi, di)| fi * di).collect()
+        }
+    });
+    let shifted = Shifted { pattern, k: &ks, m: &ms, elements: scaled_apply.as_ref().map(|f| f as &Apply<'_>) };
     let scaled = if n <= DENSE_LIMIT {
-        dense_lowest(pattern, &ks, &ms, sigma, count)?
+        dense_lowest(&shifted, sigma, count)?
     } else {
-        lanczos_lowest(pattern, &ks, &ms, sigma, count, None)?.into_iter().map(|p| p.vector).collect()
+        lanczos_lowest(&shifted, sigma, count, None)?.into_iter().map(|p| p.vector).collect()
     };
     let vectors: Vec<Vec<f64>> =
         scaled.into_iter().map(|y| y.iter().zip(&d).map(|(yi, di)| yi * di).collect()).collect();
@@ -257,8 +269,10 @@ impl Pencil<'_, '_> {
 /// probes estimate the lowest non-zero eigenvalue, starting from a diagonal guess, until σ settles.
 fn spectral_shift(pattern: &Pattern, k: &[f64], m: &[f64], count: usize) -> Result<f64, ComputeError> {
     let mut sigma = diagonal_shift(pattern, k, m);
+    // the assembled values suffice for the scale of the spectrum
+    let plain = Shifted { pattern, k, m, elements: None };
     for _ in 0..4 {
-        let probe = lanczos_lowest(pattern, k, m, sigma, count.max(4).min(pattern.n()), Some(40))?;
+        let probe = lanczos_lowest(&plain, sigma, count.max(4).min(pattern.n()), Some(40))?;
         // rigid-body Ritz values are 0 to about ε·σ
         let first = probe.iter().map(|p| p.value).filter(|&v| v > 1e-8 * sigma).fold(f64::INFINITY, f64::min);
         if !first.is_finite() {
@@ -319,28 +333,22 @@ fn diagonal_shift(pattern: &Pattern, k: &[f64], m: &[f64]) -> f64 {
 
 /// Vectors of the `count` lowest pairs, dense.
 ///
-/// Shift-invert (Cholesky K + sM = LLᵀ, symmetric eigenproblem of L⁻¹ M L⁻ᵀ) resolves λ to a relative
-/// ε(λ + s)/s: a pair is taken from a solve only where μ > 10⁻⁶·max μ (about ten digits). When the wanted pairs
-/// reach higher than that, the standard form L_M⁻¹ K L_M⁻ᵀ of the Cholesky M = L_M L_Mᵀ (LAPACK sygv's
-/// reduction, absolute error ε·λ_max) gives the pairs above 10⁻⁶·λ_max, and the decades in between are sliced
-/// by shift-inverted solves at s = σ·10⁵, σ·10¹⁰, … (overlapping windows). Every solve's list is complete and
-/// ascending, so a pair is taken by its position. Whatever still misses the tolerance is refined afterwards on
-/// the original pencil.
-fn dense_lowest(
-    pattern: &Pattern,
-    k: &[f64],
-    m: &[f64],
-    sigma: f64,
-    count: usize,
-) -> Result<Vec<Vec<f64>>, ComputeError> {
-    let kd = pattern.to_dense(k);
-    let md = pattern.to_dense(m);
+/// Shift-invert (the symmetric eigenproblem of Bᵀ(K + sM)⁻¹B, M = BBᵀ) resolves λ to a relative ε(λ + s)/s:
+/// a pair is taken from a solve only where μ > 10⁻⁶·max μ (about ten digits). When the wanted pairs reach
+/// higher than that, the standard form B⁻¹KB⁻ᵀ (LAPACK sygv's reduction, absolute error ε·λ_max) gives the
+/// pairs above 10⁻⁶·λ_max, and the decades in between are sliced by shift-inverted solves at s = σ·10⁵,
+/// σ·10¹⁰, … (overlapping windows). Every solve's list is complete and ascending, so a pair is taken by its
+/// position. Whatever still misses the tolerance is refined afterwards on the original pencil.
+fn dense_lowest(sh: &Shifted<'_>, sigma: f64, count: usize) -> Result<Vec<Vec<f64>>, ComputeError> {
+    let kd = sh.pattern.to_dense(sh.k);
+    let md = sh.pattern.to_dense(sh.m);
+    let n = kd.nrows();
     let mut out: Vec<Option<Vec<f64>>> = vec![None; count];
     // K's rounding (k_ii = Σ k_e) makes K + sM indefinite when sM is below ε|K|: move s up until it is not
     let mut s = sigma;
     let mut factored = false;
     for _ in 0..8 {
-        if shift_invert_fill(&kd, &md, s, &mut out)? {
+        if shift_invert_fill(sh, &kd, &md, s, &mut out)? {
             factored = true;
             break;
         }
@@ -357,11 +365,7 @@ fn dense_lowest(
     if out.iter().all(Option::is_some) {
         return Ok(out.into_iter().flatten().collect());
     }
-    let n = kd.nrows();
-    let mllt = md.llt(Side::Lower).map_err(|e| ComputeError::Singular {
-        context: "undamped modes: Cholesky of M".into(),
-        detail: format!("{e:?} (M must be positive definite)"),
-    })?;
+    let mllt = cholesky_of_m(&md)?;
     let lm = mllt.L();
     let evd = sandwich_eigen(lm, &kd)?;
     let mut ym = evd.U().to_owned();
@@ -375,7 +379,7 @@ fn dense_lowest(
     }
     while out.iter().any(Option::is_none) && s < lmax {
         s *= 1e5;
-        shift_invert_fill(&kd, &md, s, &mut out)?;
+        shift_invert_fill(sh, &kd, &md, s, &mut out)?;
     }
     for (j, slot) in out.iter_mut().enumerate() {
         if slot.is_none() {
@@ -387,26 +391,86 @@ fn dense_lowest(
 
 /// One shift-inverted dense solve at s: fills the empty slots (position j = j-th lowest λ) whose μ is above
 /// 10⁻⁶·max μ. `Ok(false)` when K + sM is not numerically positive definite.
-fn shift_invert_fill(kd: &Mat<f64>, md: &Mat<f64>, s: f64, out: &mut [Option<Vec<f64>>]) -> Result<bool, ComputeError> {
+///
+/// W = (K + sM)⁻¹B comes from the Cholesky of the assembled K + sM, corrected column by column to the elements'
+/// K by [`Shifted::solve`]; then Bᵀ W u = μu gives x = W u (`b = None`: B = I).
+fn shift_invert_fill(
+    sh: &Shifted<'_>,
+    kd: &Mat<f64>,
+    md: &Mat<f64>,
+    s: f64,
+    out: &mut [Option<Vec<f64>>],
+) -> Result<bool, ComputeError> {
+    use faer::prelude::Solve;
     let n = kd.nrows();
     let a = Mat::<f64>::from_fn(n, n, |i, j| kd[(i, j)] + s * md[(i, j)]);
     let Ok(llt) = a.llt(Side::Lower) else { return Ok(false) };
-    let l = llt.L();
-    let evd = sandwich_eigen(l, md)?;
+    let mut precondition = |v: &mut [f64]| -> Result<(), ComputeError> {
+        llt.solve_in_place(faer::MatMut::from_column_major_slice_mut(v, n, 1));
+        Ok(())
+    };
+    let (evd, x) = if sh.misrepresents(s, &mut precondition)? {
+        // lumped inertias: M is the identity after the scaling, and so is B
+        let lumped = (0..n).all(|j| (0..n).all(|i| i == j || md[(i, j)] == 0.0));
+        let mllt = if lumped { None } else { Some(cholesky_of_m(md)?) };
+        let b = mllt.as_ref().map(|c| c.L());
+        let rhs = match b {
+            Some(b) => b.to_owned(),
+            None => Mat::<f64>::identity(n, n),
+        };
+        let mut w = rhs.clone();
+        llt.solve_in_place(w.as_mut());
+        for j in 0..n {
+            let bj: Vec<f64> = (0..n).map(|i| rhs[(i, j)]).collect();
+            let zj: Vec<f64> = (0..n).map(|i| w[(i, j)]).collect();
+            let z = sh.solve(s, &bj, zj, &mut precondition)?;
+            (0..n).for_each(|i| w[(i, j)] = z[i]);
+        }
+        let mut c = match b {
+            Some(b) => b.transpose() * &w,
+            None => w.clone(),
+        };
+        // (K + sM)⁻¹ is symmetric; the correction need not keep it so to the last bit
+        for j in 0..n {
+            for i in 0..j {
+                let v = 0.5 * (c[(i, j)] + c[(j, i)]);
+                c[(i, j)] = v;
+                c[(j, i)] = v;
+            }
+        }
+        let evd = c
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|e| ComputeError::failed("undamped modes: symmetric eigensolver", format!("{e:?}")))?;
+        let x = &w * evd.U();
+        (evd, x)
+    } else {
+        // the assembled values are faithful: L⁻¹ M L⁻ᵀ y = μy, x = L⁻ᵀy (half the work)
+        let l = llt.L();
+        let evd = sandwich_eigen(l, md)?;
+        let mut x = evd.U().to_owned();
+        faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), x.as_mut(), Par::Seq);
+        (evd, x)
+    };
     let mu_max = evd.S()[n - 1];
     if mu_max.is_nan() || mu_max <= 0.0 {
         return Ok(false);
     }
-    let mut y = evd.U().to_owned();
-    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
     // μ ascending → position j (j-th lowest λ) is index n − 1 − j
     for (j, slot) in out.iter_mut().enumerate() {
         let idx = n - 1 - j;
         if slot.is_none() && evd.S()[idx] > 1e-6 * mu_max {
-            *slot = Some((0..n).map(|i| y[(i, idx)]).collect());
+            *slot = Some((0..n).map(|i| x[(i, idx)]).collect());
         }
     }
     Ok(true)
+}
+
+/// M = L_M L_Mᵀ.
+fn cholesky_of_m(md: &Mat<f64>) -> Result<faer::linalg::solvers::Llt<f64>, ComputeError> {
+    md.llt(Side::Lower).map_err(|e| ComputeError::Singular {
+        context: "undamped modes: Cholesky of M".into(),
+        detail: format!("{e:?} (M must be positive definite)"),
+    })
 }
 
 /// Symmetric eigen-decomposition of L⁻¹ B L⁻ᵀ, eigenvalues ascending.
@@ -422,21 +486,157 @@ fn sandwich_eigen(
         .map_err(|e| ComputeError::failed("undamped modes: symmetric eigensolver", format!("{e:?}")))
 }
 
+/// The scaled pencil as the shift-inverted solvers see it: the assembled values, which the factorisations use,
+/// and the elements' K·y when the caller provides it, which defines the operator those factorisations only
+/// precondition.
+struct Shifted<'a> {
+    pattern: &'a Pattern,
+    k: &'a [f64],
+    m: &'a [f64],
+    elements: Option<&'a Apply<'a>>,
+}
+
+impl Shifted<'_> {
+    /// (K + sM)·y, K element by element when available.
+    fn times(&self, s: f64, y: &[f64]) -> Vec<f64> {
+        let mut out = match self.elements {
+            Some(apply) => apply(y),
+            None => matvec(self.pattern, self.k, y),
+        };
+        let my = matvec(self.pattern, self.m, y);
+        out.iter_mut().zip(&my).for_each(|(o, v)| *o += s * v);
+        out
+    }
+
+    /// z = (K + sM)⁻¹b from `z0`, the solve with the assembled values by `precondition`.
+    ///
+    /// Why: the assembled K is rounded (k_ii = Σ k_e to ε·max k_e); with stiffnesses over many decades that is a
+    /// grounding spring of ε·k_stiff at a soft spring's node, which can move the softest eigenvalues of the
+    /// assembled pencil by a factor of two and mix them with the rigid-body mode. With the elements' K, conjugate
+    /// gradients preconditioned by the assembled solve remove that error: the preconditioned operator is the
+    /// identity plus a perturbation of low rank (the soft directions), so it converges in a few steps, and in
+    /// one when the assembled values are exact. The recurrence residual drifts from the true one once the
+    /// assembled error is large, so CG runs in rounds of three digits, each restarted from the true residual,
+    /// until the correction is below 1e-15·‖z‖ or stops halving (the rounding floor). Measured: 1e-10 relative
+    /// in chains whose neighbouring springs differ by 10⁵; the assembled solve alone is off by O(1) there.
+    fn solve(
+        &self,
+        s: f64,
+        b: &[f64],
+        z0: Vec<f64>,
+        precondition: &mut dyn FnMut(&mut [f64]) -> Result<(), ComputeError>,
+    ) -> Result<Vec<f64>, ComputeError> {
+        if self.elements.is_none() {
+            return Ok(z0);
+        }
+        let mut z = z0;
+        let mut last = f64::INFINITY;
+        for _ in 0..8 {
+            // the true residual: the recurrence's drifts from it once the assembled error is large
+            let az = self.times(s, &z);
+            let r: Vec<f64> = b.iter().zip(&az).map(|(bi, ai)| bi - ai).collect();
+            let mut y = r.clone();
+            precondition(&mut y)?;
+            let size = norm(&y) / norm(&z);
+            let progressing = size > 1e-15 && size < 0.5 * last;
+            if !progressing {
+                break;
+            }
+            last = size;
+            let dz = self.cg(s, r, y, precondition)?;
+            z.iter_mut().zip(&dz).for_each(|(zi, di)| *zi += di);
+        }
+        Ok(z)
+    }
+
+    /// Whether the assembled values misrepresent the elements' K + sM by more than [`CORRECT_ABOVE`]: the
+    /// relative correction of the assembled solve at two random vectors. A misrepresented soft direction holds
+    /// about 1/√n of a random vector and is then off by O(1), far above the threshold; a model whose assembled
+    /// values are faithful skips the corrections, which cost three solves and two products each.
+    fn misrepresents(
+        &self,
+        s: f64,
+        precondition: &mut dyn FnMut(&mut [f64]) -> Result<(), ComputeError>,
+    ) -> Result<bool, ComputeError> {
+        if self.elements.is_none() {
+            return Ok(false);
+        }
+        let mut rng = dense::XorShift::new(0x2545_f491_4f6c_dd1d);
+        for _ in 0..2 {
+            let b = rng.vector(self.pattern.n());
+            let mut z = b.clone();
+            precondition(&mut z)?;
+            let az = self.times(s, &z);
+            let mut y: Vec<f64> = b.iter().zip(&az).map(|(bi, ai)| bi - ai).collect();
+            precondition(&mut y)?;
+            // a non-finite correction counts as a misrepresentation
+            let faithful = norm(&y) <= CORRECT_ABOVE * norm(&z);
+            if !faithful {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    /// Preconditioned conjugate gradients for (K + sM)δ = r from δ = 0, given y = P⁻¹r.
+    fn cg(
+        &self,
+        s: f64,
+        mut r: Vec<f64>,
+        mut y: Vec<f64>,
+        precondition: &mut dyn FnMut(&mut [f64]) -> Result<(), ComputeError>,
+    ) -> Result<Vec<f64>, ComputeError> {
+        let mut z = vec![0.0; r.len()];
+        let mut p = y.clone();
+        let mut ry = dot(&r, &y);
+        let first = norm(&y);
+        for _ in 0..CG_STEPS {
+            let q = self.times(s, &p);
+            let pq = dot(&p, &q);
+            if !(ry > 0.0 && pq > 0.0 && ry.is_finite() && pq.is_finite()) {
+                break;
+            }
+            let alpha = ry / pq;
+            z.iter_mut().zip(&p).for_each(|(zi, pi)| *zi += alpha * pi);
+            r.iter_mut().zip(&q).for_each(|(ri, qi)| *ri -= alpha * qi);
+            if alpha.abs() * norm(&p) <= 1e-3 * first {
+                break;
+            }
+            y.copy_from_slice(&r);
+            precondition(&mut y)?;
+            let next = dot(&r, &y);
+            let beta = next / ry;
+            ry = next;
+            p.iter_mut().zip(&y).for_each(|(pi, yi)| *pi = yi + beta * *pi);
+        }
+        Ok(z)
+    }
+}
+
+/// Relative correction of an assembled solve above which the solves are corrected to the elements' K [-]:
+/// below it the Newton refinement of the pairs, which starts from such solves, converges anyway.
+const CORRECT_ABOVE: f64 = 1e-8;
+
+/// Most conjugate-gradient steps of one corrected solve: the soft directions that the assembled K misrepresents
+/// cost about one step each [-].
+const CG_STEPS: usize = 200;
+
 /// Lanczos on (K + σM)⁻¹M; with `probe = Some(steps)` it stops after that many steps, converged or not.
 fn lanczos_lowest(
-    pattern: &Pattern,
-    k: &[f64],
-    m: &[f64],
+    sh: &Shifted<'_>,
     sigma: f64,
     count: usize,
     probe: Option<usize>,
 ) -> Result<Vec<SymPair>, ComputeError> {
+    let (pattern, m) = (sh.pattern, sh.m);
     let n = pattern.n();
-    let (sigma, mut lu) = ShiftedSolver::new(pattern, k, m, sigma)?;
+    let (sigma, mut lu) = ShiftedSolver::new(pattern, sh.k, m, sigma)?;
+    let correct = sh.misrepresents(sigma, &mut |x| lu.solve_in_place(x))?;
     let op = |v: &[f64], lu: &mut ShiftedSolver| -> Result<Vec<f64>, ComputeError> {
-        let mut w = matvec(pattern, m, v);
+        let mv = matvec(pattern, m, v);
+        let mut w = mv.clone();
         lu.solve_in_place(&mut w)?;
-        Ok(w)
+        if correct { sh.solve(sigma, &mv, w, &mut |x| lu.solve_in_place(x)) } else { Ok(w) }
     };
     let mut rng = dense::XorShift::new(0x9e37_79b9_7f4a_7c15);
     let max_steps = probe.unwrap_or(n).min(n);
