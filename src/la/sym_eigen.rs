@@ -392,8 +392,9 @@ fn dense_lowest(sh: &Shifted<'_>, sigma: f64, count: usize) -> Result<Vec<Vec<f6
 /// One shift-inverted dense solve at s: fills the empty slots (position j = j-th lowest λ) whose μ is above
 /// 10⁻⁶·max μ. `Ok(false)` when K + sM is not numerically positive definite.
 ///
-/// W = (K + sM)⁻¹B comes from the Cholesky of the assembled K + sM, corrected column by column to the elements'
-/// K by [`Shifted::solve`]; then Bᵀ W u = μu gives x = W u (`b = None`: B = I).
+/// When [`Shifted::misrepresents`] finds the assembled K + sM off from the elements', W = (K + sM)⁻¹B comes from
+/// its Cholesky corrected column by column to the elements' K by [`Shifted::solve`], and BᵀWu = μu gives
+/// x = Wu (B = I for lumped inertias); otherwise L⁻¹ML⁻ᵀy = μy with the Cholesky LLᵀ, x = L⁻ᵀy.
 fn shift_invert_fill(
     sh: &Shifted<'_>,
     kd: &Mat<f64>,
