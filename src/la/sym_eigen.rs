@@ -534,10 +534,7 @@ impl Shifted<'_> {
         let mut last = f64::INFINITY;
         for _ in 0..8 {
             // the true residual: the recurrence's drifts from it once the assembled error is large
-            let az = self.times(s, &z);
-            let r: Vec<f64> = b.iter().zip(&az).map(|(bi, ai)| bi - ai).collect();
-            let mut y = r.clone();
-            precondition(&mut y)?;
+            let (r, y) = self.defect(s, b, &z, precondition)?;
             let size = norm(&y) / norm(&z);
             let progressing = size > 1e-15 && size < 0.5 * last;
             if !progressing {
@@ -548,6 +545,21 @@ impl Shifted<'_> {
             z.iter_mut().zip(&dz).for_each(|(zi, di)| *zi += di);
         }
         Ok(z)
+    }
+
+    /// The residual r = b − (K + sM)z and its assembled correction P⁻¹r.
+    fn defect(
+        &self,
+        s: f64,
+        b: &[f64],
+        z: &[f64],
+        precondition: &mut dyn FnMut(&mut [f64]) -> Result<(), ComputeError>,
+    ) -> Result<(Vec<f64>, Vec<f64>), ComputeError> {
+        let az = self.times(s, z);
+        let r: Vec<f64> = b.iter().zip(&az).map(|(bi, ai)| bi - ai).collect();
+        let mut y = r.clone();
+        precondition(&mut y)?;
+        Ok((r, y))
     }
 
     /// Whether the assembled values misrepresent the elements' K + sM by more than [`CORRECT_ABOVE`]: the
@@ -567,9 +579,7 @@ impl Shifted<'_> {
             let b = rng.vector(self.pattern.n());
             let mut z = b.clone();
             precondition(&mut z)?;
-            let az = self.times(s, &z);
-            let mut y: Vec<f64> = b.iter().zip(&az).map(|(bi, ai)| bi - ai).collect();
-            precondition(&mut y)?;
+            let (_, y) = self.defect(s, &b, &z, precondition)?;
             // a non-finite correction counts as a misrepresentation
             let faithful = norm(&y) <= CORRECT_ABOVE * norm(&z);
             if !faithful {
@@ -653,7 +663,6 @@ fn lanczos_lowest(
         let mv = matvec(pattern, m, &v);
         basis.push(v.clone());
         mbasis.push(mv.clone());
-        let j = basis.len() - 1;
         let mut w = op(&v, &mut lu)?;
         let a = dot(&mv, &w);
         alpha.push(a);
@@ -700,7 +709,6 @@ fn lanczos_lowest(
             beta.push(bnorm);
             v = w.iter().map(|x| x / bnorm).collect();
         }
-        let _ = j;
     }
 }
 
