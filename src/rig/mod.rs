@@ -164,7 +164,7 @@ pub fn run_point_from(
 ) -> Result<RigPoint, ComputeError> {
     let amplitude = opts.amplitude_fraction * c.catalogue.nominal_torque;
     let mut sys = RigSystem::with_cells(c, amplitude, omega, opts.modelled_cells);
-    let cell: CellModel = sys.cell.clone();
+    let cell: CellModel = sys.cell().clone();
     let nm = cell.nm;
     let n = sys.n();
     let iw = sys.iw();
@@ -192,7 +192,7 @@ pub fn run_point_from(
     let gq = phi * cell.gp[0] + eta.iter().enumerate().map(|(k, e)| e * cell.gp[2 + k]).sum::<faer::c64>();
     let trapped = b_oil * gq.norm() * beta / (2.0 * be);
     let zeta_scale = zeta.norm().max(1e-3 * trapped).max(1e-9 * c.oil.mean_pressure);
-    for k in 0..sys.modelled {
+    for k in 0..sys.element.modelled {
         let ie = sys.ieta(k);
         for m in 0..nm {
             x0[ie + m] = eta[m].im;
@@ -244,7 +244,7 @@ pub fn run_point_from(
         let mut amp = vec![0.0f64; iw];
         let mut samples: Vec<(f64, Vec<f64>)> = Vec::with_capacity(opts.samples_per_cycle);
         let mut next_sample = 0usize;
-        let mut engaged = sys.contact != Contact::Free;
+        let mut engaged = sys.contact() != Contact::Free;
         loop {
             let stop = solver
                 .integrate(&mut sys, t_end, |view| {
@@ -277,11 +277,7 @@ pub fn run_point_from(
             match stop {
                 Stop::Reached | Stop::Interrupted => break,
                 Stop::Event(ev) => {
-                    sys.contact = match (ev.index, sys.contact) {
-                        (0, Contact::Free) => Contact::Positive,
-                        (1, Contact::Free) => Contact::Negative,
-                        _ => Contact::Free,
-                    };
+                    sys.element.contact = sys.element.contact.after_event(ev.index);
                     engaged = true;
                 }
             }
@@ -372,7 +368,7 @@ fn measure(
     let u = 0.5 * k * phi_a * phi_a;
     let w = energy.work_in;
     let psi = w / u;
-    let cell = sys.cell.clone();
+    let cell = sys.cell().clone();
     let ks = linear::rig_complex_stiffness(c, &cell, omega);
     RigPoint {
         omega,

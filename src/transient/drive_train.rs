@@ -12,7 +12,8 @@
 //! The mass matrix is diagonal, so the solver sees x̃' = R⁻¹·D⁻¹·f(R·x̃) with E = I.
 
 use crate::assembly::Assembly;
-use crate::coupling::hydraulic::{CellModel, HydraulicCoupling, SlitLaw};
+use crate::coupling::hydraulic::HydraulicCoupling;
+use crate::coupling::hydraulic::element::{ChamberState, HydraulicElement, OilBalance};
 use crate::engine::Engine;
 use crate::ice::IceSequence;
 use crate::la::Pattern;
@@ -25,36 +26,42 @@ pub const N_ENERGY: usize = 7;
 pub const ENERGY_NAMES: [&str; N_ENERGY] =
     ["engine work", "propeller law", "ice", "linear damping", "slit", "spring modal damping", "limiter damping"];
 
-/// Limiter contact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Contact {
-    /// |φ| < φ_lim.
-    Free,
-    /// φ ≥ φ_lim.
-    Positive,
-    /// φ ≤ −φ_lim.
-    Negative,
-}
+pub use crate::coupling::hydraulic::element::Contact;
 
-/// The hydraulic coupling inside the train.
+/// The hydraulic coupling inside the train: the shared element and where its members are.
 #[derive(Debug, Clone)]
 pub struct CouplingPart {
     /// Element name.
     pub name: String,
-    /// Parameters.
-    pub model: HydraulicCoupling,
-    /// Condensed cell.
-    pub cell: CellModel,
-    pub(crate) slit: SlitLaw,
+    /// The element (parameters, cell, limiter contact).
+    pub element: HydraulicElement,
     /// Inner member (engine side): (dof, scale).
     pub inner: (usize, f64),
     /// Outer member: (dof, scale).
     pub outer: (usize, f64),
-    /// Cells modelled (each weighted n/modelled).
-    pub modelled: usize,
-    /// Limiter contact.
-    pub contact: Contact,
-    pub(crate) pressure_cache: Vec<[f64; 2]>,
+}
+
+impl CouplingPart {
+    /// Member angles [θ1, θ2] \[rad\] of a physical state.
+    fn angles(&self, x: &[f64]) -> [f64; 2] {
+        [x[self.inner.0] * self.inner.1, x[self.outer.0] * self.outer.1]
+    }
+
+    /// Member speeds [θ̇1, θ̇2] [rad/s] of a physical state with `nd` DOFs.
+    fn rates(&self, x: &[f64], nd: usize) -> [f64; 2] {
+        [x[nd + self.inner.0] * self.inner.1, x[nd + self.outer.0] * self.outer.1]
+    }
+}
+
+/// The hydraulic coupling's torques on its members (whole coupling) [N·m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CouplingTorques {
+    /// T1, transmitted from the inner member into the coupling [N·m].
+    pub inner: f64,
+    /// T2, delivered by the coupling to the outer member [N·m].
+    pub outer: f64,
+    /// The limiter's torque on the inner member (spring and damper in contact) [N·m].
+    pub limiter: f64,
 }
 
 /// The propeller's load.
@@ -115,8 +122,6 @@ pub struct DriveTrain {
     kq: Vec<f64>,
     cv: Vec<f64>,
     fbuf: Vec<f64>,
-    q: Vec<f64>,
-    f: Vec<f64>,
     /// The solver's absolute tolerance floor per transformed state (from the twist scale).
     pub atol: Vec<f64>,
 }
@@ -137,19 +142,11 @@ impl DriveTrain {
         for d in 0..nd {
             mdiag[d] = asm.mass()[pattern.position(d, d).expect("diagonal")];
         }
-        let coupling = coupling.map(|(name, a, b, model, modelled)| {
-            let cell = CellModel::new(&model);
-            CouplingPart {
-                name,
-                slit: model.slit(),
-                inner: asm.node_dof(a),
-                outer: asm.node_dof(b),
-                modelled: modelled.max(1),
-                contact: Contact::Free,
-                pressure_cache: vec![[model.oil.mean_pressure; 2]; modelled.max(1)],
-                cell,
-                model,
-            }
+        let coupling = coupling.map(|(name, a, b, model, modelled)| CouplingPart {
+            name,
+            element: HydraulicElement::new(&model, modelled),
+            inner: asm.node_dof(a),
+            outer: asm.node_dof(b),
         });
         let engine = engine.map(|e| {
             let dof = asm.node_dof(e.node);
@@ -160,7 +157,6 @@ impl DriveTrain {
             time_events.extend(e.schedule.breakpoints().into_iter().filter(|&t| t > 0.0));
         }
         time_events.sort_by(f64::total_cmp);
-        let nq = coupling.as_ref().map_or(0, |c| c.cell.nq());
         let mut sys = DriveTrain {
             nd,
             k,
@@ -179,8 +175,6 @@ impl DriveTrain {
             kq: vec![0.0; nd],
             cv: vec![0.0; nd],
             fbuf: Vec::new(),
-            q: vec![0.0; nq],
-            f: vec![0.0; nq],
             atol: Vec::new(),
             asm,
         };
@@ -196,18 +190,19 @@ impl DriveTrain {
         self.i_governor() + usize::from(self.engine.is_some()) + N_ENERGY
     }
 
-    fn nm(&self) -> usize {
-        self.coupling.as_ref().map_or(0, |c| c.cell.nm)
+    /// First state of the coupling element.
+    pub fn i_element(&self) -> usize {
+        2 * self.nd
     }
 
     /// First state of modelled cell k.
     pub fn i_cell(&self, k: usize) -> usize {
-        2 * self.nd + k * (2 * self.nm() + 2)
+        self.i_element() + self.coupling.as_ref().map_or(0, |c| c.element.eta(k))
     }
 
     /// Governor integrator index (== first energy index without an engine).
     pub fn i_governor(&self) -> usize {
-        2 * self.nd + self.coupling.as_ref().map_or(0, |c| c.modelled * (2 * c.cell.nm + 2))
+        self.i_element() + self.coupling.as_ref().map_or(0, |c| c.element.n_states())
     }
 
     /// First energy integral index.
@@ -247,15 +242,10 @@ impl DriveTrain {
             rho.iter_mut().for_each(|r| *r = 0.0);
         }
         if let Some(c) = &self.coupling {
-            let e = c.cell.rigid_rotation(&c.model);
             let (db, sb) = c.outer;
             let rb = rho[db] * sb;
-            for k in 0..c.modelled {
-                let i0 = 2 * nd + k * (2 * c.cell.nm + 2);
-                for m in 0..c.cell.nm {
-                    rho[i0 + m] = e[2 + m] * rb;
-                    rho[i0 + c.cell.nm + m] = e[2 + m] * rb;
-                }
+            for (i, e) in c.element.rigid_rotation().into_iter().enumerate() {
+                rho[2 * nd + i] = e * rb;
             }
         }
         self.ref_pos = ref_dof;
@@ -284,10 +274,7 @@ impl DriveTrain {
 
     fn is_cell_velocity(&self, i: usize) -> bool {
         match &self.coupling {
-            Some(c) if i >= 2 * self.nd && i < self.i_governor() => {
-                let off = (i - 2 * self.nd) % (2 * c.cell.nm + 2);
-                off >= c.cell.nm && off < 2 * c.cell.nm
-            }
+            Some(c) if i >= self.i_element() && i < self.i_governor() => c.element.is_modal_rate(i - self.i_element()),
             _ => false,
         }
     }
@@ -311,63 +298,32 @@ impl DriveTrain {
         (x[dof.0] * dof.1, x[self.nd + dof.0] * dof.1)
     }
 
-    /// Chamber pressures of modelled cell `k` (physical state): see [`crate::rig::RigSystem::chamber`]; the
-    /// cell's q = [θ1, θ2, η] is left in `self.q`. Returns (p_A, p_B, Δp, slit content flow, V_A, V_B).
-    pub fn chamber(&mut self, x: &[f64], k: usize) -> [f64; 6] {
-        let nd = self.nd;
-        let i0 = self.i_cell(k);
+    /// Chamber state of modelled cell `k` of the hydraulic coupling for a physical state.
+    pub fn chamber(&mut self, x: &[f64], k: usize) -> ChamberState {
+        let (i0, ig) = (self.i_element(), self.i_governor());
         let c = self.coupling.as_mut().expect("coupling");
-        let nm = c.cell.nm;
-        let (th1, _) = (x[c.inner.0] * c.inner.1, 0.0);
-        let th2 = x[c.outer.0] * c.outer.1;
-        self.q[0] = th1;
-        self.q[1] = th2;
-        self.q[2..2 + nm].copy_from_slice(&x[i0..i0 + nm]);
-        let _ = nd;
-        let d = c.cell.volume_shift(&self.q);
-        let (v0, sp) = (c.cell.v0, c.cell.sp);
-        let oil = &c.model.oil;
-        let del = c.cell.chamber_deviations(oil, d, [x[i0 + 2 * nm], x[i0 + 2 * nm + 1]], c.pressure_cache[k]);
-        let pbar = oil.mean_pressure;
-        let p = [pbar + del[0], pbar + del[1]];
-        c.pressure_cache[k] = p;
-        let dp = del[0] - del[1];
-        let up = if dp >= 0.0 { del[0] } else { del[1] };
-        let flow = oil.ln_density_ratio_deviation(up).exp() * c.slit.flow(dp);
-        [p[0], p[1], dp, flow, v0 + d + sp * dp, v0 - d - sp * dp]
+        let theta = c.angles(x);
+        c.element.chamber(theta, &x[i0..ig], k)
     }
 
-    /// Coupling torques (whole coupling) for a physical state: (T1 transmitted from the inner member into the
-    /// coupling, T2 delivered by the coupling to the outer member, limiter torque on the inner member) [N·m].
-    pub fn coupling_torques(&mut self, x: &[f64]) -> Option<(f64, f64, f64)> {
-        let modelled = self.coupling.as_ref()?.modelled;
-        let (mut f1, mut f2) = (0.0, 0.0);
-        for k in 0..modelled {
-            let ch = self.chamber(x, k);
-            let c = self.coupling.as_ref().expect("coupling");
-            let w = c.model.cells as f64 / c.modelled as f64;
-            c.cell.forces(&self.q, ch[2], &mut self.f);
-            f1 += w * self.f[0];
-            f2 += w * self.f[1];
-        }
-        let lim = self.limiter_torque(x);
+    /// Coupling torques (whole coupling) for a physical state: T1 transmitted from the inner member into the
+    /// coupling, T2 delivered by the coupling to the outer member, and the limiter torque on the inner member.
+    pub fn coupling_torques(&mut self, x: &[f64]) -> Option<CouplingTorques> {
+        let (i0, ig, nd) = (self.i_element(), self.i_governor(), self.nd);
+        let c = self.coupling.as_mut()?;
+        let theta = c.angles(x);
+        let [f1, f2] = c.element.member_forces(theta, &x[i0..ig]);
+        let r = c.rates(x, nd);
+        let lim = c.element.limiter_torque(theta[0] - theta[1], r[0] - r[1]);
         // forces on the members: inner f1 + lim, outer f2 − lim
-        Some((-(f1 + lim), f2 - lim, lim))
+        Some(CouplingTorques { inner: -(f1 + lim), outer: f2 - lim, limiter: lim })
     }
 
     /// Limiter torque on the inner member (spring and damper in contact) [N·m].
     pub fn limiter_torque(&self, x: &[f64]) -> f64 {
         let Some(c) = &self.coupling else { return 0.0 };
-        let phi = x[c.inner.0] * c.inner.1 - x[c.outer.0] * c.outer.1;
-        let phi_dot = x[self.nd + c.inner.0] * c.inner.1 - x[self.nd + c.outer.0] * c.outer.1;
-        let k = c.model.limiter_stiffness();
-        let b = c.model.limiter_damping();
-        let lim = c.model.max_twist;
-        match c.contact {
-            Contact::Free => 0.0,
-            Contact::Positive => -k * (phi - lim) - b * phi_dot,
-            Contact::Negative => -k * (phi + lim) - b * phi_dot,
-        }
+        let (th, r) = (c.angles(x), c.rates(x, self.nd));
+        c.element.limiter_torque(th[0] - th[1], r[0] - r[1])
     }
 
     /// Engine torque (governor + harmonics at the engine node are separate): governor torque and integrator
@@ -438,45 +394,20 @@ impl DriveTrain {
             law_power = law * w;
             ice_power = -ice * w;
         }
-        // hydraulic coupling
+        // hydraulic coupling: the element's own states, and its loads on the members
         let (mut slit_power, mut modal_power, mut lim_power) = (0.0, 0.0, 0.0);
-        if self.coupling.is_some() {
-            let modelled = self.coupling.as_ref().map_or(0, |c| c.modelled);
-            for k in 0..modelled {
-                let ch = self.chamber(x, k);
-                let i0 = self.i_cell(k);
-                let c = self.coupling.as_ref().expect("coupling");
-                let nm = c.cell.nm;
-                let w = c.model.cells as f64 / c.modelled as f64;
-                c.cell.forces(&self.q, ch[2], &mut self.f);
-                let (di, si) = c.inner;
-                let (do_, so) = c.outer;
-                out[nd + di] += w * si * self.f[0];
-                out[nd + do_] += w * so * self.f[1];
-                // q̇ of the cell: [ω1, ω2, η̇]
-                let mut gq_dot = c.cell.gp[0] * x[nd + di] * si + c.cell.gp[1] * x[nd + do_] * so;
-                for m in 0..nm {
-                    let vm = x[i0 + nm + m];
-                    out[i0 + m] = vm;
-                    out[i0 + nm + m] = self.f[2 + m] - c.cell.modal_damping[m] * vm;
-                    modal_power += w * c.cell.modal_damping[m] * vm * vm;
-                    gq_dot += c.cell.gp[2 + m] * vm;
-                }
-                let kb = c.model.oil.bulk_modulus / c.cell.v0;
-                out[i0 + 2 * nm] = -kb * (ch[3] + gq_dot);
-                out[i0 + 2 * nm + 1] = kb * (ch[3] + gq_dot);
-                slit_power += w * ch[3] * c.model.oil.flow_potential_difference(ch[0], ch[1]);
-            }
-            let lim = self.limiter_torque(x);
-            let c = self.coupling.as_ref().expect("coupling");
-            let (di, si) = c.inner;
-            let (do_, so) = c.outer;
-            out[nd + di] += si * lim;
-            out[nd + do_] -= so * lim;
-            if c.contact != Contact::Free {
-                let phi_dot = x[nd + di] * si - x[nd + do_] * so;
-                lim_power = c.model.limiter_damping() * phi_dot * phi_dot;
-            }
+        let (i0, ig) = (self.i_element(), self.i_governor());
+        if let Some(c) = self.coupling.as_mut() {
+            let (theta, rates) = (c.angles(x), c.rates(x, nd));
+            let balance = OilBalance::Explicit { member_rates: rates };
+            let loads = c.element.rates(theta, balance, &x[i0..ig], &mut out[i0..ig]);
+            let lim = c.element.limiter_torque(theta[0] - theta[1], rates[0] - rates[1]);
+            let ((di, si), (do_, so)) = (c.inner, c.outer);
+            out[nd + di] += si * (loads.inner + lim);
+            out[nd + do_] += so * (loads.outer - lim);
+            slit_power = loads.slit_power;
+            modal_power = loads.modal_power;
+            lim_power = c.element.limiter_power(rates[0] - rates[1]);
         }
         out[ie] = engine_power;
         out[ie + 1] = law_power;
@@ -514,16 +445,10 @@ impl DriveTrain {
         if (nd..2 * nd).contains(&i) {
             return self.mdiag[i - nd];
         }
-        if let Some(c) = &self.coupling
-            && i >= 2 * nd
-            && i < self.i_governor()
-        {
-            let off = (i - 2 * nd) % (2 * c.cell.nm + 2);
-            if off >= c.cell.nm && off < 2 * c.cell.nm {
-                return c.cell.modal_mass[off - c.cell.nm];
-            }
+        match &self.coupling {
+            Some(c) if i >= self.i_element() && i < self.i_governor() => c.element.mass_diagonal(i - self.i_element()),
+            _ => 1.0,
         }
-        1.0
     }
 
     /// Stored energy of a physical state: kinetic, strain, the cells' strain and oil, the limiter spring \[J\].
@@ -535,48 +460,13 @@ impl DriveTrain {
         }
         // the assembly's strain energy: element by element from twists, the same K as `self.k` (built at ω = 0)
         e += self.asm.strain_energy(0.0, &x[..nd]);
-        if self.coupling.is_some() {
-            let modelled = self.coupling.as_ref().map_or(0, |c| c.modelled);
-            for k in 0..modelled {
-                let ch = self.chamber(x, k);
-                let i0 = self.i_cell(k);
-                let c = self.coupling.as_ref().expect("coupling");
-                let nm = c.cell.nm;
-                let w = c.model.cells as f64 / c.modelled as f64;
-                let mut ek = c.cell.strain_energy(&self.q);
-                for m in 0..nm {
-                    ek += 0.5 * c.cell.modal_mass[m] * x[i0 + nm + m] * x[i0 + nm + m];
-                }
-                // oil: E = c·∫_{p̄}^{p} p/(ε β_eff) dp for each chamber, c its oil content
-                let oil = &c.model.oil;
-                let beta = oil.bulk_modulus;
-                for (j, vol) in [(0usize, ch[4]), (1, ch[5])] {
-                    let z = x[i0 + 2 * nm + j];
-                    let content = vol * oil.density_ratio(ch[j]);
-                    let _ = z / beta;
-                    ek += content * oil_energy_integral(oil, ch[j]);
-                }
-                e += w * ek;
-            }
-            let c = self.coupling.as_ref().expect("coupling");
-            let phi = x[c.inner.0] * c.inner.1 - x[c.outer.0] * c.outer.1;
-            let lim = c.model.max_twist;
-            let k = c.model.limiter_stiffness();
-            e += match c.contact {
-                Contact::Free => 0.0,
-                Contact::Positive => 0.5 * k * (phi - lim).powi(2),
-                Contact::Negative => 0.5 * k * (phi + lim).powi(2),
-            };
+        let (i0, ig) = (self.i_element(), self.i_governor());
+        if let Some(c) = self.coupling.as_mut() {
+            let theta = c.angles(x);
+            e += c.element.stored_energy(theta, &x[i0..ig]);
         }
         e
     }
-}
-
-/// ∫_{p̄}^{p} p'/(ε(p')·β_eff(p')) dp' by 8-point Gauss–Legendre (degree 15) on 8 panels \[Pa\]: enough for
-/// this smooth integrand.
-fn oil_energy_integral(oil: &crate::coupling::hydraulic::Oil, p: f64) -> f64 {
-    let f = |x: f64| x / (oil.density_ratio(x) * oil.effective_bulk_modulus(x));
-    crate::la::quadrature::composite(f, oil.mean_pressure, p, 8, 8)
 }
 
 impl Rhs for DriveTrain {
@@ -601,16 +491,10 @@ impl OdeSystem for DriveTrain {
     }
 
     fn event_spec(&self, k: usize) -> EventSpec {
-        let entering = !matches!(
-            (k, self.coupling.as_ref().map(|c| c.contact)),
-            (0, Some(Contact::Positive)) | (1, Some(Contact::Negative))
-        );
-        let direction = if k < 2 {
-            if entering { EventDirection::Rising } else { EventDirection::Falling }
-        } else {
-            EventDirection::Rising
-        };
-        EventSpec { direction, terminal: true }
+        match &self.coupling {
+            Some(c) if k < 2 => c.element.limiter_event_spec(k),
+            _ => EventSpec { direction: EventDirection::Rising, terminal: true },
+        }
     }
 
     fn events(&mut self, t: f64, xt: &[f64], g: &mut [f64]) {
@@ -618,10 +502,8 @@ impl OdeSystem for DriveTrain {
         g[0] = -1.0;
         g[1] = -1.0;
         if let Some(c) = &self.coupling {
-            let phi = x[c.inner.0] * c.inner.1 - x[c.outer.0] * c.outer.1;
-            let lim = c.model.max_twist;
-            g[0] = (phi - lim) / lim;
-            g[1] = (-phi - lim) / lim;
+            let th = c.angles(&x);
+            g[..2].copy_from_slice(&c.element.limiter_events(th[0] - th[1]));
         }
         g[2] = -1.0;
         if let Some(p) = &self.propeller

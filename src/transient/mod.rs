@@ -370,16 +370,8 @@ fn tolerances(dt: &DriveTrain) -> Vec<f64> {
         a[nd + d] = 1e-7;
     }
     if let Some(c) = &dt.coupling {
-        let nm = c.cell.nm;
-        for k in 0..c.modelled {
-            let i0 = dt.i_cell(k);
-            for m in 0..nm {
-                a[i0 + m] = 1e-10;
-                a[i0 + nm + m] = 1e-8;
-            }
-            a[i0 + 2 * nm] = 1.0;
-            a[i0 + 2 * nm + 1] = 1.0;
-        }
+        let i0 = dt.i_element();
+        a[i0..i0 + c.element.n_states()].copy_from_slice(&c.element.absolute_tolerances());
     }
     a
 }
@@ -419,13 +411,15 @@ fn channel_values(dt: &mut DriveTrain, t: f64, x: &[f64]) -> Vec<f64> {
         };
         out.push(angle(&e.from) - angle(&e.to));
     }
-    if let Some((t1, t2, lim)) = dt.coupling_torques(x) {
+    if let Some(tq) = dt.coupling_torques(x) {
         let ch = dt.chamber(x, 0);
         let c = dt.coupling.as_ref().expect("coupling");
         let phi = x[c.inner.0] * c.inner.1 - x[c.outer.0] * c.outer.1;
-        let n = c.model.cells as f64;
-        out.extend([t1, t2, phi, ch[0], ch[1], ch[2], n * ch[3], ch[4], ch[5], lim]);
-        out.push(if c.contact == Contact::Free { 0.0 } else { 1.0 });
+        let n = c.element.model.cells as f64;
+        let [p_a, p_b] = ch.pressure;
+        let [v_a, v_b] = ch.volume;
+        out.extend([tq.inner, tq.outer, phi, p_a, p_b, ch.pressure_difference, n * ch.flow, v_a, v_b, tq.limiter]);
+        out.push(if c.element.contact == Contact::Free { 0.0 } else { 1.0 });
     }
     if let Some((tq, _)) = dt.engine_torque(t, x) {
         out.push(tq);
@@ -492,9 +486,9 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
         CouplingChoice::Hydraulic => dt.coupling.as_ref().map_or("linear elements only".to_string(), |c| {
             format!(
                 "hydraulic ({} cells, h = {:.2} mm, C_d·A = {:.4e} m²)",
-                c.model.cells,
-                c.model.spring_height * 1e3,
-                c.model.orifice_area
+                c.element.model.cells,
+                c.element.model.spring_height * 1e3,
+                c.element.model.orifice_area
             )
         }),
         CouplingChoice::Linear { reference_frequency } => {
@@ -627,12 +621,8 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                 let x = dt.physical(&ev.x);
                 match ev.index {
                     0 | 1 => {
-                        let c = dt.coupling.as_mut().expect("coupling");
-                        c.contact = match (ev.index, c.contact) {
-                            (0, Contact::Free) => Contact::Positive,
-                            (1, Contact::Free) => Contact::Negative,
-                            _ => Contact::Free,
-                        };
+                        let c = &mut dt.coupling.as_mut().expect("coupling").element;
+                        c.contact = c.contact.after_event(ev.index);
                         if c.contact != Contact::Free {
                             any_contact = true;
                             first_contact.get_or_insert(ev.t);
@@ -652,7 +642,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                         if ice_begin.is_none() {
                             ice_begin = Some(ev.t);
                             state_at_ice = Some(x.clone());
-                            contact_in_ice |= dt.coupling.as_ref().is_some_and(|c| c.contact != Contact::Free);
+                            contact_in_ice |= dt.coupling.as_ref().is_some_and(|c| c.element.contact != Contact::Free);
                             settling = waiter.as_mut().and_then(|w| w.finish(ev.t, th));
                         }
                         if p.next_breakpoint.is_none() {

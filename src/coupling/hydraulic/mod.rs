@@ -4,12 +4,15 @@
 //! - [`params`]: the parameter file and the derived geometry (thesis Tables A.1–A.6, eqs A.1–A.11);
 //! - [`oil`]: compressibility (air, vapour-pressure floor) and the slit flow laws;
 //! - [`cell`]: one spring/chamber cell condensed to constant matrices;
+//! - [`element`]: the coupling as one time-domain element (cells, chambers, slit, limiter and its events,
+//!   energy), used as it is by the rig and the drive train;
 //! - [`statics`]: closed-form static stiffness (free oil, trapped oil), for tests and calibration.
 //!
 //! n identical cells deform alike (thesis eq 3.6): one cell is modelled and its forces scaled by n (shown by
 //! a test to equal modelling every cell).
 
 pub mod cell;
+pub mod element;
 pub mod linear;
 pub mod oil;
 pub mod params;
