@@ -29,6 +29,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod beam;
+pub mod element;
 pub mod error;
 pub mod ice;
 pub mod input;

@@ -19,6 +19,8 @@
 //! Reference: Karnopp, Margolis & Rosenberg, *System Dynamics*, 5th ed., ch. 10 (modal models with residual
 //! compliance); thesis §3.2.4 (which sums the residual as a truncated series; here it is exact).
 
+use crate::assembly::{Output, OutputKind, TorqueLaw};
+use crate::element::{Combination, Element, Stamp};
 use std::f64::consts::PI;
 
 /// A uniform circular shaft, solid or hollow.
@@ -117,6 +119,127 @@ impl UniformShaft {
         }
         let c = 2.0 * self.length / (self.torsional_rigidity() * PI * PI);
         [[c * same, c * alt], [c * alt, c * same]]
+    }
+}
+
+impl UniformShaft {
+    /// The residual end stiffness K_r, the inverse of [`Self::residual_end_flexibility`] with the retained
+    /// modes [N·m/rad].
+    pub fn residual_end_stiffness(&self) -> [[f64; 2]; 2] {
+        let r = self.residual_end_flexibility(self.modes);
+        let det = r[0][0] * r[1][1] - r[0][1] * r[1][0];
+        [[r[1][1] / det, -r[0][1] / det], [-r[1][0] / det, r[0][0] / det]]
+    }
+
+    /// The end twists left to the residual compliance, d = θ_ends − Φη, of local coordinates
+    /// u = [θ_from, θ_to, η_0 … η_N] \[rad\].
+    fn residual_twists(&self, u: &[f64]) -> [f64; 2] {
+        let mut d = [u[0], u[1]];
+        for (end, dd) in d.iter_mut().enumerate() {
+            for mode in 0..=self.modes {
+                *dd += u[2 + mode] * -UniformShaft::end_shape(mode)[end];
+            }
+        }
+        d
+    }
+}
+
+/// The distributed shaft as an element on u = [θ_from, θ_to, η_0 … η_N]:
+/// K = [[K_r, −K_r Φ], [−Φᵀ K_r, Φᵀ K_r Φ + diag(k_n)]], M = diag(0, 0, m_n), C = diag(0, 0, c_n),
+/// with K_r the inverse of the exact residual end flexibility and Φ the 2 × (N+1) end mode shapes.
+impl Element for UniformShaft {
+    fn modal_dofs(&self) -> usize {
+        self.modes + 1
+    }
+
+    fn stamp(&self, _omega: f64) -> Stamp {
+        let nm = self.modes + 1;
+        let dim = 2 + nm;
+        let kr = self.residual_end_stiffness();
+        let phi: Vec<[f64; 2]> = (0..nm).map(UniformShaft::end_shape).collect();
+        let mut k = vec![vec![0.0; dim]; dim];
+        let mut m = vec![vec![0.0; dim]; dim];
+        let mut c = vec![vec![0.0; dim]; dim];
+        for a in 0..2 {
+            for b in 0..2 {
+                k[a][b] = kr[a][b];
+            }
+            for n in 0..nm {
+                // (K_r Φ)[a][n]
+                let krphi = kr[a][0] * phi[n][0] + kr[a][1] * phi[n][1];
+                k[a][2 + n] = -krphi;
+                k[2 + n][a] = -krphi;
+            }
+        }
+        for p in 0..nm {
+            for q in 0..nm {
+                let mut v = 0.0;
+                for a in 0..2 {
+                    for b in 0..2 {
+                        v += phi[p][a] * kr[a][b] * phi[q][b];
+                    }
+                }
+                k[2 + p][2 + q] = v;
+            }
+            k[2 + p][2 + p] += self.modal_stiffness(p);
+            m[2 + p][2 + p] = self.modal_inertia(p);
+            c[2 + p][2 + p] = self.modal_damping(p);
+        }
+        Stamp { stiffness: k, damping: c, mass: m }
+    }
+
+    /// ½dᵀK_r d + Σ ½k_n η_n² with d = θ_ends − Φη: each part from its own stiffness.
+    fn strain_energy(&self, _omega: f64, u: &[f64]) -> f64 {
+        let kr = self.residual_end_stiffness();
+        let [a, b] = self.residual_twists(u);
+        let mut e = 0.5 * (kr[0][0] * a * a + 2.0 * kr[0][1] * a * b + kr[1][1] * b * b);
+        for mode in 1..=self.modes {
+            e += 0.5 * self.modal_stiffness(mode) * u[2 + mode] * u[2 + mode];
+        }
+        e
+    }
+
+    fn elastic_forces(&self, _omega: f64, u: &[f64], out: &mut [f64]) {
+        let kr = self.residual_end_stiffness();
+        let [a, b] = self.residual_twists(u);
+        let r = [kr[0][0] * a + kr[0][1] * b, kr[0][1] * a + kr[1][1] * b];
+        out.iter_mut().for_each(|o| *o = 0.0);
+        for (end, re) in r.iter().enumerate() {
+            out[end] += re;
+            for mode in 0..=self.modes {
+                out[2 + mode] += re * -UniformShaft::end_shape(mode)[end];
+            }
+        }
+        for mode in 1..=self.modes {
+            out[2 + mode] += self.modal_stiffness(mode) * u[2 + mode];
+        }
+    }
+
+    /// `NAME` and `NAME.from`: the torque at the `from` end (row 0 of K·u); `NAME.to`: the torque delivered at
+    /// the `to` end (−row 1).
+    fn outputs(&self, name: &str, element: usize, map: &[Combination]) -> Vec<Output> {
+        let kl = self.stamp(0.0).stiffness;
+        let mut outputs = Vec::new();
+        for (row, sign, suffix) in [(0usize, 1.0, "from"), (1, -1.0, "to")] {
+            let mut terms = Vec::new();
+            for (col, comb) in map.iter().enumerate() {
+                for &(d, cf) in comb {
+                    terms.push((d, sign * kl[row][col] * cf));
+                }
+            }
+            let terms = crate::assembly::merge(terms);
+            let kind = OutputKind::ShaftEndTorque { element, to_end: row == 1 };
+            if row == 0 {
+                outputs.push(Output {
+                    name: name.to_string(),
+                    kind: kind.clone(),
+                    terms: terms.clone(),
+                    law: TorqueLaw::Direct,
+                });
+            }
+            outputs.push(Output { name: format!("{name}.{suffix}"), kind, terms, law: TorqueLaw::Direct });
+        }
+        outputs
     }
 }
 

@@ -15,11 +15,12 @@ mod outputs;
 
 pub use outputs::{Output, OutputKind, TorqueLaw};
 
-use crate::coupling::CatalogueCoupling;
+use crate::element::Element;
 use crate::error::InputError;
 use crate::la::Pattern;
 use crate::model::{ElementKind, End, Model};
 use faer::c64;
+use std::sync::Arc;
 
 /// What a DOF is.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,28 +41,29 @@ pub enum Dof {
     },
 }
 
-/// A linear combination Σ coeff·q_dof.
-pub type Combination = Vec<(usize, f64)>;
+pub use crate::element::Combination;
 
-/// A frequency-dependent element contribution: law(ω) · (aᵀq)·a.
+/// An element placed in the assembly: its physics and its local coordinates as combinations of DOFs.
 #[derive(Debug, Clone)]
-struct Dependent {
-    law: CatalogueCoupling,
-    /// (position in the pattern, coefficient a_p·a_q).
-    entries: Vec<(usize, f64)>,
+struct Placed {
+    element: Arc<dyn Element>,
+    map: Vec<Combination>,
 }
 
-/// One element's strain energy, kept apart so it can be summed without cancellation.
+impl Placed {
+    /// The local coordinates u of a DOF vector, into `u` (cleared first).
+    fn gather(&self, q: &[f64], u: &mut Vec<f64>) {
+        u.clear();
+        u.extend(self.map.iter().map(|c| c.iter().map(|&(d, f)| q[d] * f).sum::<f64>()));
+    }
+}
+
+/// A frequency-dependent element's contribution: stamp(ω)[a][b]·coefficient at each pattern position.
 #[derive(Debug, Clone)]
-enum EnergyTerm {
-    /// ½k·φ², φ = combination.
-    Twist { twist: Combination, stiffness: f64 },
-    /// ½C_Tdyn(ω)·φ².
-    Catalogue { twist: Combination, law: CatalogueCoupling },
-    /// ½dᵀK_r d with d = θ_ends − Φη (residual compliance of a distributed shaft).
-    Residual { d: [Combination; 2], kr: [[f64; 2]; 2] },
-    /// ½k_n η_n².
-    Modal { dof: usize, stiffness: f64 },
+struct Dependent {
+    element: Arc<dyn Element>,
+    /// (position in the pattern, local row a, local column b, coefficient c_a·c_b).
+    entries: Vec<(usize, usize, usize, f64)>,
 }
 
 /// The assembled linear system of a model.
@@ -85,7 +87,7 @@ pub struct Assembly {
     pub outputs: Vec<Output>,
     /// Number of rigid-body modes (0 when some element is grounded, else 1).
     pub rigid_modes: usize,
-    energy: Vec<EnergyTerm>,
+    elements: Vec<Placed>,
 }
 
 /// The first-order descriptor form E·ż = A·z + B·u, z = [q; q̇].
@@ -183,7 +185,7 @@ impl Assembly {
 
         let mut dependents = Vec::new();
         let mut outputs = Vec::new();
-        let mut energy = Vec::new();
+        let mut elements = Vec::new();
         for (i, node) in model.nodes.iter().enumerate() {
             outputs.push(Output {
                 name: node.name.clone(),
@@ -198,85 +200,29 @@ impl Assembly {
                 law: TorqueLaw::Rate,
             });
         }
-        for (ei, e) in model.elements.iter().enumerate() {
-            let map = &local_maps[ei];
-            match &e.kind {
-                ElementKind::Shaft { stiffness, damping } | ElementKind::LinearCoupling { stiffness, damping } => {
-                    scatter(&pattern, &mut k, map, &[vec![*stiffness]]);
-                    scatter(&pattern, &mut c, map, &[vec![*damping]]);
-                    energy.push(EnergyTerm::Twist { twist: map[0].clone(), stiffness: *stiffness });
-                    outputs.push(Output {
-                        name: e.name.clone(),
-                        kind: OutputKind::ElementTorque { element: ei },
-                        terms: map[0].clone(),
-                        law: TorqueLaw::Spring { stiffness: *stiffness, damping: *damping },
-                    });
-                }
-                ElementKind::CatalogueCoupling(cat) => {
-                    let mut dep = Dependent { law: cat.clone(), entries: Vec::new() };
-                    for &(i, ci) in &map[0] {
-                        for &(j, cj) in &map[0] {
-                            let p = pattern.position(i, j).expect("entry in pattern");
-                            dep.entries.push((p, ci * cj));
-                        }
-                    }
-                    dependents.push(dep);
-                    energy.push(EnergyTerm::Catalogue { twist: map[0].clone(), law: cat.clone() });
-                    outputs.push(Output {
-                        name: e.name.clone(),
-                        kind: OutputKind::ElementTorque { element: ei },
-                        terms: map[0].clone(),
-                        law: TorqueLaw::Catalogue(cat.clone()),
-                    });
-                }
-                ElementKind::DistributedShaft(s) => {
-                    let (kl, ml, cl) = distributed_local(s);
-                    let r = s.residual_end_flexibility(s.modes);
-                    let det = r[0][0] * r[1][1] - r[0][1] * r[1][0];
-                    let kr = [[r[1][1] / det, -r[0][1] / det], [-r[1][0] / det, r[0][0] / det]];
-                    let mut d = [map[0].clone(), map[1].clone()];
-                    for (end, dd) in d.iter_mut().enumerate() {
-                        for mode in 0..=s.modes {
-                            let phi = crate::shaft::UniformShaft::end_shape(mode)[end];
-                            for &(dof, cf) in &map[2 + mode] {
-                                dd.push((dof, -phi * cf));
+        // every element alike: its stamp scattered through its local map (or kept for evaluation at ω), its outputs
+        for (ei, (e, map)) in model.elements.iter().zip(local_maps).enumerate() {
+            let element = e.kind.element();
+            if element.is_frequency_dependent() {
+                let mut entries = Vec::new();
+                for (a, ca) in map.iter().enumerate() {
+                    for (b, cb) in map.iter().enumerate() {
+                        for &(i, ci) in ca {
+                            for &(j, cj) in cb {
+                                entries.push((pattern.position(i, j).expect("entry in pattern"), a, b, ci * cj));
                             }
                         }
                     }
-                    energy.push(EnergyTerm::Residual { d, kr });
-                    for mode in 1..=s.modes {
-                        energy.push(EnergyTerm::Modal { dof: map[2 + mode][0].0, stiffness: s.modal_stiffness(mode) });
-                    }
-                    scatter(&pattern, &mut k, map, &kl);
-                    scatter(&pattern, &mut m, map, &ml);
-                    scatter(&pattern, &mut c, map, &cl);
-                    // end torques: T_from = row 0 of K_loc·u, torque delivered at `to` = −row 1
-                    for (row, sign, suffix) in [(0usize, 1.0, "from"), (1, -1.0, "to")] {
-                        let mut terms = Vec::new();
-                        for (col, comb) in map.iter().enumerate() {
-                            for &(d, cf) in comb {
-                                terms.push((d, sign * kl[row][col] * cf));
-                            }
-                        }
-                        let terms = merge(terms);
-                        let kind = OutputKind::ShaftEndTorque { element: ei, to_end: row == 1 };
-                        if row == 0 {
-                            outputs.push(Output {
-                                name: e.name.clone(),
-                                kind: kind.clone(),
-                                terms: terms.clone(),
-                                law: TorqueLaw::Direct,
-                            });
-                        }
-                        outputs.push(Output {
-                            name: format!("{}.{suffix}", e.name),
-                            kind,
-                            terms,
-                            law: TorqueLaw::Direct,
-                        });
-                    }
                 }
+                dependents.push(Dependent { element: element.clone(), entries });
+            } else {
+                let stamp = element.stamp(0.0);
+                scatter(&pattern, &mut k, &map, &stamp.stiffness);
+                scatter(&pattern, &mut m, &map, &stamp.mass);
+                scatter(&pattern, &mut c, &map, &stamp.damping);
             }
+            outputs.extend(element.outputs(&e.name, ei, &map));
+            elements.push(Placed { element, map });
         }
         let propeller = model.propeller.as_ref().map(|p| {
             let (d, s) = node_dof[p.node];
@@ -296,7 +242,7 @@ impl Assembly {
             propeller,
             outputs,
             rigid_modes,
-            energy,
+            elements,
         }
     }
 
@@ -350,11 +296,10 @@ impl Assembly {
         let mut k = self.k.clone();
         let mut c = self.c.clone();
         for dep in &self.dependents {
-            let kd = dep.law.dynamic_stiffness(omega);
-            let cd = if omega.abs() > 0.0 { dep.law.damping_coefficient(omega) } else { 0.0 };
-            for &(p, a) in &dep.entries {
-                k[p] += kd * a;
-                c[p] += cd * a;
+            let stamp = dep.element.stamp(omega);
+            for &(p, a, b, f) in &dep.entries {
+                k[p] += stamp.stiffness[a][b] * f;
+                c[p] += stamp.damping[a][b] * f;
             }
         }
         if let Some((p, s2)) = self.propeller {
@@ -409,18 +354,11 @@ impl Assembly {
     /// Strain energy ½qᵀK(ω)q of a real DOF vector, summed element by element from twists (no cancellation
     /// between large stiffness terms), with frequency-dependent elements at `omega` \[J\].
     pub fn strain_energy(&self, omega: f64, q: &[f64]) -> f64 {
-        let comb = |c: &Combination| c.iter().map(|&(d, f)| q[d] * f).sum::<f64>();
+        let mut u = Vec::new();
         let mut e = 0.0;
-        for t in &self.energy {
-            e += match t {
-                EnergyTerm::Twist { twist, stiffness } => 0.5 * stiffness * comb(twist).powi(2),
-                EnergyTerm::Catalogue { twist, law } => 0.5 * law.dynamic_stiffness(omega) * comb(twist).powi(2),
-                EnergyTerm::Residual { d, kr } => {
-                    let (a, b) = (comb(&d[0]), comb(&d[1]));
-                    0.5 * (kr[0][0] * a * a + 2.0 * kr[0][1] * a * b + kr[1][1] * b * b)
-                }
-                EnergyTerm::Modal { dof, stiffness } => 0.5 * stiffness * q[*dof] * q[*dof],
-            };
+        for p in &self.elements {
+            p.gather(q, &mut u);
+            e += p.element.strain_energy(omega, &u);
         }
         e
     }
@@ -432,25 +370,17 @@ impl Assembly {
     /// element forces keeps every element's own relative accuracy, so refining against it recovers the low
     /// modes that the assembled matrix only gives to a few digits when the stiffnesses span many decades.
     pub fn stiffness_times(&self, omega: f64, q: &[f64]) -> Vec<f64> {
-        let comb = |c: &Combination| c.iter().map(|&(d, f)| q[d] * f).sum::<f64>();
         let mut out = vec![0.0; q.len()];
-        let spread = |c: &Combination, force: f64, out: &mut [f64]| {
-            for &(d, f) in c {
-                out[d] += force * f;
-            }
-        };
-        for t in &self.energy {
-            match t {
-                EnergyTerm::Twist { twist, stiffness } => spread(twist, stiffness * comb(twist), &mut out),
-                EnergyTerm::Catalogue { twist, law } => {
-                    spread(twist, law.dynamic_stiffness(omega) * comb(twist), &mut out)
+        let (mut u, mut f) = (Vec::new(), Vec::new());
+        for p in &self.elements {
+            p.gather(q, &mut u);
+            f.clear();
+            f.resize(u.len(), 0.0);
+            p.element.elastic_forces(omega, &u, &mut f);
+            for (comb, fa) in p.map.iter().zip(&f) {
+                for &(d, c) in comb {
+                    out[d] += fa * c;
                 }
-                EnergyTerm::Residual { d, kr } => {
-                    let (a, b) = (comb(&d[0]), comb(&d[1]));
-                    spread(&d[0], kr[0][0] * a + kr[0][1] * b, &mut out);
-                    spread(&d[1], kr[0][1] * a + kr[1][1] * b, &mut out);
-                }
-                EnergyTerm::Modal { dof, stiffness } => out[*dof] += stiffness * q[*dof],
             }
         }
         out
@@ -511,9 +441,18 @@ impl DynamicStiffness {
             *o = c64::new(self.k[p] - w2 * self.m[p], omega * self.c[p]);
         }
         for dep in &self.dependents {
-            let z = dep.law.complex_stiffness(omega);
-            for &(p, a) in &dep.entries {
-                out[p] += z * a;
+            // a lumped frequency-dependent element gives its complex stiffness; otherwise K + iωC − ω²M of its stamp
+            let z = dep.element.complex_stiffness(omega);
+            let stamp = if z.is_none() { Some(dep.element.stamp(omega)) } else { None };
+            for &(p, a, b, f) in &dep.entries {
+                let zab = match (&z, &stamp) {
+                    (Some(z), _) => *z,
+                    (None, Some(s)) => {
+                        c64::new(s.stiffness[a][b] - omega * omega * s.mass[a][b], omega * s.damping[a][b])
+                    }
+                    (None, None) => unreachable!("one of the two is set"),
+                };
+                out[p] += zab * f;
             }
         }
     }
@@ -525,7 +464,7 @@ fn n_nodes_dofs(dofs: &[Dof]) -> usize {
 }
 
 /// Merge duplicate DOFs in a combination.
-fn merge(mut c: Combination) -> Combination {
+pub(crate) fn merge(mut c: Combination) -> Combination {
     c.sort_by_key(|&(d, _)| d);
     let mut out: Combination = Vec::new();
     for (d, v) in c {
@@ -553,48 +492,4 @@ fn scatter(pattern: &Pattern, values: &mut [f64], map: &[Combination], local: &[
             }
         }
     }
-}
-
-/// A small dense element matrix, row-major.
-type LocalMatrix = Vec<Vec<f64>>;
-
-/// Local stiffness, mass and damping of a distributed shaft over u = [θ_from, θ_to, η_0 … η_N]:
-/// K = [[K_r, −K_r Φ], [−Φᵀ K_r, Φᵀ K_r Φ + diag(k_n)]], M = diag(0, 0, m_n), C = diag(0, 0, c_n),
-/// with K_r the inverse of the exact residual end flexibility and Φ the 2 × (N+1) end mode shapes.
-fn distributed_local(s: &crate::shaft::UniformShaft) -> (LocalMatrix, LocalMatrix, LocalMatrix) {
-    let nm = s.modes + 1;
-    let dim = 2 + nm;
-    let r = s.residual_end_flexibility(s.modes);
-    let det = r[0][0] * r[1][1] - r[0][1] * r[1][0];
-    let kr = [[r[1][1] / det, -r[0][1] / det], [-r[1][0] / det, r[0][0] / det]];
-    let phi: Vec<[f64; 2]> = (0..nm).map(crate::shaft::UniformShaft::end_shape).collect();
-    let mut k = vec![vec![0.0; dim]; dim];
-    let mut m = vec![vec![0.0; dim]; dim];
-    let mut c = vec![vec![0.0; dim]; dim];
-    for a in 0..2 {
-        for b in 0..2 {
-            k[a][b] = kr[a][b];
-        }
-        for n in 0..nm {
-            // (K_r Φ)[a][n]
-            let krphi = kr[a][0] * phi[n][0] + kr[a][1] * phi[n][1];
-            k[a][2 + n] = -krphi;
-            k[2 + n][a] = -krphi;
-        }
-    }
-    for p in 0..nm {
-        for q in 0..nm {
-            let mut v = 0.0;
-            for a in 0..2 {
-                for b in 0..2 {
-                    v += phi[p][a] * kr[a][b] * phi[q][b];
-                }
-            }
-            k[2 + p][2 + q] = v;
-        }
-        k[2 + p][2 + p] += s.modal_stiffness(p);
-        m[2 + p][2 + p] = s.modal_inertia(p);
-        c[2 + p][2 + p] = s.modal_damping(p);
-    }
-    (k, m, c)
 }

@@ -14,6 +14,8 @@
 //!
 //! In the frequency domain the coupling is the complex stiffness C_Tdyn(ω)·(1 + iκ(ω)).
 
+use crate::assembly::{Output, OutputKind, TorqueLaw};
+use crate::element::{Combination, Element, Spring, Stamp};
 use faer::c64;
 
 /// Range of ω/ω0 at which torvib evaluates a coupling's laws and runs its rig [-].
@@ -67,6 +69,48 @@ impl CatalogueCoupling {
         let k = self.dynamic_stiffness(omega);
         let z = c64::new(k, k * self.damping_factor(omega));
         if omega < 0.0 { z.conj() } else { z }
+    }
+}
+
+impl CatalogueCoupling {
+    /// The classic linear model of the coupling (the thesis's coupling-ref, §5.1): C_Tstat with the catalogue's
+    /// viscous damping κ·C_Tdyn/ω taken at `reference_frequency` [rad/s]; the one place it is built.
+    pub fn classic_linear(&self, reference_frequency: f64) -> Spring {
+        Spring { stiffness: self.static_stiffness, damping: self.damping_coefficient(reference_frequency) }
+    }
+}
+
+/// The catalogue coupling as an element: C_Tdyn(ω) with the viscous damping κ·C_Tdyn/ω at ω (0 at ω = 0), and
+/// the complex stiffness C_Tdyn(ω)(1 + iκ(ω)) for the frequency domain.
+impl Element for CatalogueCoupling {
+    fn is_frequency_dependent(&self) -> bool {
+        true
+    }
+
+    fn stamp(&self, omega: f64) -> Stamp {
+        let c = if omega.abs() > 0.0 { self.damping_coefficient(omega) } else { 0.0 };
+        Stamp::lumped(self.dynamic_stiffness(omega), c)
+    }
+
+    fn complex_stiffness(&self, omega: f64) -> Option<c64> {
+        Some(CatalogueCoupling::complex_stiffness(self, omega))
+    }
+
+    fn elastic_forces(&self, omega: f64, u: &[f64], out: &mut [f64]) {
+        out[0] = self.dynamic_stiffness(omega) * u[0];
+    }
+
+    fn strain_energy(&self, omega: f64, u: &[f64]) -> f64 {
+        0.5 * self.dynamic_stiffness(omega) * u[0].powi(2)
+    }
+
+    fn outputs(&self, name: &str, element: usize, map: &[Combination]) -> Vec<Output> {
+        vec![Output {
+            name: name.to_string(),
+            kind: OutputKind::ElementTorque { element },
+            terms: map[0].clone(),
+            law: TorqueLaw::Catalogue(self.clone()),
+        }]
     }
 }
 

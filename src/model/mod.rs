@@ -137,6 +137,18 @@ impl ElementKind {
         }
     }
 
+    /// The element's physics behind the [`crate::element::Element`] interface, for the assembly.
+    pub fn element(&self) -> std::sync::Arc<dyn crate::element::Element> {
+        use crate::element::Spring;
+        match self {
+            ElementKind::Shaft { stiffness, damping } | ElementKind::LinearCoupling { stiffness, damping } => {
+                std::sync::Arc::new(Spring { stiffness: *stiffness, damping: *damping })
+            }
+            ElementKind::DistributedShaft(s) => std::sync::Arc::new(s.clone()),
+            ElementKind::CatalogueCoupling(c) => std::sync::Arc::new(c.clone()),
+        }
+    }
+
     /// True when the element's properties depend on frequency.
     pub fn is_frequency_dependent(&self) -> bool {
         matches!(self, ElementKind::CatalogueCoupling(_))

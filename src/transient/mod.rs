@@ -263,7 +263,6 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
     }
     let mut m = model.clone();
     let mut hydraulic = None;
-    let mut coupling_desc = String::from("none");
     // the catalogue coupling becomes the physical model or the linear reference
     let cat: Vec<usize> =
         (0..m.elements.len()).filter(|&i| matches!(m.elements[i].kind, ElementKind::CatalogueCoupling(_))).collect();
@@ -271,13 +270,9 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
         let ElementKind::CatalogueCoupling(c) = m.elements[i].kind.clone() else { continue };
         match opts.coupling {
             CouplingChoice::Linear { reference_frequency: w } => {
+                let classic = c.classic_linear(w);
                 m.elements[i].kind =
-                    ElementKind::LinearCoupling { stiffness: c.static_stiffness, damping: c.damping_coefficient(w) };
-                coupling_desc = format!(
-                    "linear: C_Tstat = {:.4e} N·m/rad, damping κC_Tdyn/ω at {w} rad/s = {:.4e} N·m·s/rad",
-                    c.static_stiffness,
-                    c.damping_coefficient(w)
-                );
+                    ElementKind::LinearCoupling { stiffness: classic.stiffness, damping: classic.damping };
             }
             CouplingChoice::Hydraulic => {
                 let phys = model.physical_couplings.iter().find(|(e, _)| *e == i).map(|(_, h)| h.clone()).ok_or_else(
@@ -294,13 +289,6 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
                         InputError::key(&model.source, "coupling", "a hydraulic coupling must join two nodes").into()
                     );
                 };
-                coupling_desc = format!(
-                    "hydraulic: {} ({} cells, h = {:.2} mm, C_d·A = {:.4e} m²)",
-                    phys.name,
-                    phys.cells,
-                    phys.spring_height * 1e3,
-                    phys.orifice_area
-                );
                 hydraulic = Some((m.elements[i].name.clone(), a, b, phys, opts.modelled_cells));
                 m.elements.remove(i);
             }
@@ -355,7 +343,6 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
         dt.fixed_engine_torque = Some(opts.engine_torque);
     }
     dt.atol = tolerances(&dt);
-    let _ = coupling_desc;
     Ok(dt)
 }
 
