@@ -157,19 +157,19 @@ fn max_abs_in(r: &TransientResult, name: &str, window: [f64; 2]) -> f64 {
 #[test]
 fn twelve_cells_reach_the_twist_limiter_under_the_mean_torque_before_full_power() {
     let model = reference_model().with_cells(12);
-    let (i, h) = &model.physical_couplings[0];
+    let (i, h) = &model.physical_couplings()[0];
     let ElementKind::CatalogueCoupling(cat) = &model.elements[*i].kind else { panic!("catalogue coupling") };
     let nominal = model.engine.as_ref().unwrap().nominal_torque;
-    let static_twist = nominal / cat.static_stiffness;
+    let static_twist = nominal / cat.catalogue.static_stiffness;
     println!(
         "12 cells: T_nom {:.2} kN·m / C_Tstat {:.3} MN·m/rad = {static_twist:.4} rad > φ_lim {:.3} rad \
          (physical free-oil stiffness {:.3} MN·m/rad)",
         nominal / 1e3,
-        cat.static_stiffness / 1e6,
+        cat.catalogue.static_stiffness / 1e6,
         h.max_twist,
         free_oil_stiffness(h) / 1e6
     );
-    assert!((cat.static_stiffness - 4.7e6).abs() < 1.0, "thesis Table A.1: 4.7 MN·m/rad for 12 cells");
+    assert!((cat.catalogue.static_stiffness - 4.7e6).abs() < 1.0, "thesis Table A.1: 4.7 MN·m/rad for 12 cells");
     assert!(static_twist > h.max_twist);
     assert!(nominal / free_oil_stiffness(h) > h.max_twist);
 
@@ -201,7 +201,7 @@ fn twelve_cells_reach_the_twist_limiter_under_the_mean_torque_before_full_power(
 #[test]
 fn thirty_six_cells_at_ice_1a_case_1_findings_of_thesis_chapter_5() {
     let (model, r) = reference_run(CouplingChoice::Hydraulic, None);
-    let (_, h) = &model.physical_couplings[0];
+    let (_, h) = &model.physical_couplings()[0];
     let window = r.ice_window.unwrap();
     let twist = max_abs_in(&r, "coupling twist", window);
     let t1 = max_abs_in(&r, "coupling T1 (engine side)", window);

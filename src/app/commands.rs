@@ -95,7 +95,7 @@ fn load(path: &Option<PathBuf>) -> Result<Model, Error> {
         None => reference_model(),
     };
     // the coupling parameter files the model names are inputs too
-    for (_, h) in &model.physical_couplings {
+    for (_, h) in &model.physical_couplings() {
         super::output::protect(Path::new(&h.source));
     }
     Ok(model)

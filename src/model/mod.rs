@@ -9,7 +9,7 @@ mod validate;
 
 pub use crate::input::{MAGNITUDE_RANGE, read};
 
-use crate::coupling::CatalogueCoupling;
+use crate::coupling::CouplingRecord;
 use crate::error::InputError;
 use crate::propeller::Propeller;
 use crate::shaft::UniformShaft;
@@ -66,8 +66,6 @@ pub struct Model {
     pub ice: Option<crate::ice::IceLoad>,
     /// The `[ice]` section as written (for sweeps that change class or case).
     pub ice_params: Option<crate::ice::IceParams>,
-    /// Physical (hydraulic) models of catalogue couplings, for the time domain: (element index, model).
-    pub physical_couplings: Vec<(usize, crate::coupling::hydraulic::HydraulicCoupling)>,
 }
 
 /// A rotating inertia.
@@ -122,8 +120,8 @@ pub enum ElementKind {
         /// Viscous damping, torque per unit twist rate φ̇ (0 when not given) [N·m·s/rad].
         damping: f64,
     },
-    /// Geislinger catalogue coupling (frequency-dependent).
-    CatalogueCoupling(CatalogueCoupling),
+    /// Geislinger catalogue coupling (frequency-dependent), with its physical model if given.
+    CatalogueCoupling(CouplingRecord),
 }
 
 impl ElementKind {
@@ -145,7 +143,7 @@ impl ElementKind {
                 std::sync::Arc::new(Spring { stiffness: *stiffness, damping: *damping })
             }
             ElementKind::DistributedShaft(s) => std::sync::Arc::new(s.clone()),
-            ElementKind::CatalogueCoupling(c) => std::sync::Arc::new(c.clone()),
+            ElementKind::CatalogueCoupling(c) => std::sync::Arc::new(c.catalogue.clone()),
         }
     }
 
@@ -261,15 +259,33 @@ impl Model {
     /// coupling and the linear comparison see the same coupling as the time domain.
     pub fn with_cells(&self, cells: usize) -> Model {
         let mut m = self.clone();
-        for (i, h) in &mut m.physical_couplings {
-            let f = cells as f64 / h.cells as f64;
-            if let ElementKind::CatalogueCoupling(c) = &mut m.elements[*i].kind {
+        for e in &mut m.elements {
+            if let ElementKind::CatalogueCoupling(CouplingRecord { catalogue: c, physical: Some(h) }) = &mut e.kind {
+                let f = cells as f64 / h.cells as f64;
                 c.static_stiffness *= f;
                 c.nominal_torque *= f;
+                *h = h.with_cells(cells);
             }
-            *h = h.with_cells(cells);
         }
         m
+    }
+
+    /// The first catalogue coupling with a physical model: (element index, model).
+    pub fn physical_coupling(&self) -> Option<(usize, &crate::coupling::hydraulic::HydraulicCoupling)> {
+        self.physical_couplings().into_iter().next()
+    }
+
+    /// The physical (hydraulic) models of the catalogue couplings that have one: (element index, model), in
+    /// element order.
+    pub fn physical_couplings(&self) -> Vec<(usize, &crate::coupling::hydraulic::HydraulicCoupling)> {
+        self.elements
+            .iter()
+            .enumerate()
+            .filter_map(|(i, e)| match &e.kind {
+                ElementKind::CatalogueCoupling(CouplingRecord { physical: Some(h), .. }) => Some((i, h)),
+                _ => None,
+            })
+            .collect()
     }
 
     /// Propeller node speed for a speed-node speed [rad/s].

@@ -2,6 +2,7 @@
 
 use super::file::*;
 use super::*;
+use crate::coupling::CatalogueCoupling;
 use crate::input::{MAGNITUDE_RANGE, structure_error, syntax_error};
 use crate::propeller::PropellerGeometry;
 
@@ -147,7 +148,6 @@ impl Validator<'_> {
         };
 
         let mut elements = Vec::new();
-        let mut physical = Vec::new();
         for (i, e) in raw.shaft.iter().enumerate() {
             let base = format!("shaft[{i}]");
             let name = self.name(&format!("{base}.name"), &e.name)?;
@@ -229,13 +229,17 @@ impl Validator<'_> {
                     if let End::Node(k) = t {
                         nodes[k].inertia += cat.outer_inertia;
                     }
-                    if let Some(path) = physical_model {
-                        let hc = self.physical_model(&format!("{base}.physical_model"), path, *cells, &cat)?;
-                        physical.push((elements.len(), hc));
-                    } else if cells.is_some() {
-                        return Err(self.err(format!("{base}.cells"), "is only used with physical_model"));
-                    }
-                    elements.push(Element { name, from: f, to: t, kind: ElementKind::CatalogueCoupling(cat) });
+                    let physical = match physical_model {
+                        Some(path) => {
+                            Some(self.physical_model(&format!("{base}.physical_model"), path, *cells, &cat)?)
+                        }
+                        None if cells.is_some() => {
+                            return Err(self.err(format!("{base}.cells"), "is only used with physical_model"));
+                        }
+                        None => None,
+                    };
+                    let kind = ElementKind::CatalogueCoupling(CouplingRecord { catalogue: cat, physical });
+                    elements.push(Element { name, from: f, to: t, kind });
                 }
             }
         }
@@ -335,7 +339,6 @@ impl Validator<'_> {
             engine,
             ice,
             ice_params: raw.ice.clone(),
-            physical_couplings: physical,
         })
     }
 

@@ -28,7 +28,7 @@ pub struct CouplingRuns {
 
 /// The coupling's rig runs; `None` without a physical coupling.
 pub fn coupling_runs(model: &Model) -> Result<Option<CouplingRuns>, Error> {
-    let Some((_, c)) = model.physical_couplings.first() else { return Ok(None) };
+    let Some((_, c)) = model.physical_coupling() else { return Ok(None) };
     let opts = RigOptions::default();
     let omegas = rig::studies::catalogue_frequencies(c, 10);
     let (sweep, amplitudes) = rayon::join(
@@ -51,7 +51,7 @@ pub fn coupling_section(
     runs: Option<CouplingRuns>,
     ice_amplitude: Option<f64>,
 ) -> Result<Option<(Section, Value)>, Error> {
-    let (Some((i, c)), Some(runs)) = (model.physical_couplings.first(), runs) else { return Ok(None) };
+    let (Some((i, c)), Some(runs)) = (model.physical_coupling(), runs) else { return Ok(None) };
     let opts = RigOptions::default();
     let pts = runs.sweep;
     let (k_svg, d_svg) = rc::rig_plots(&pts, &c.name).map_err(out_err)?;
@@ -70,7 +70,7 @@ pub fn coupling_section(
     let tn = c.catalogue.nominal_torque;
     let (ak_svg, ad_svg) = rc::amplitude_plots(&amp_pts, tn, &c.name).map_err(out_err)?;
     let section = Section {
-        title: format!("Coupling `{}`: dynamic stiffness and damping", model.elements[*i].name),
+        title: format!("Coupling `{}`: dynamic stiffness and damping", model.elements[i].name),
         text: vec![
             format!(
                 "{} with {} cells (h = {} mm, C_d·A = {} mm², apparent C_d = {}, air fraction {}): springs alone {} MN·m/rad, with trapped oil {} MN·m/rad.",
@@ -140,8 +140,8 @@ fn amplitude_sentence(pts: &[rig::RigPoint], amps: &[f64], tn: f64, ice: Option<
 /// peak-to-peak of its propeller-side torque — as a fraction of the coupling's T_KN (the drive train's coupling,
 /// all its cells) [-].
 pub fn ice_coupling_amplitude(model: &Model, cases: &[IceCaseResult]) -> Option<f64> {
-    let (i, c) = model.physical_couplings.first()?;
-    let name = format!("{} T2 (propeller side)", model.elements[*i].name);
+    let (i, c) = model.physical_coupling()?;
+    let name = format!("{} T2 (propeller side)", model.elements[i].name);
     cases
         .iter()
         .filter_map(|k| {
@@ -182,7 +182,7 @@ pub fn ice_cases(model: &Model) -> Result<Option<Vec<IceCaseResult>>, Error> {
             let load = model.ice_load(&p)?;
             let opts = TransientOptions { ice: Some(load), ..TransientOptions::default() };
             let (run, comparison) = run_comparison(model, &opts)?;
-            let classic = if model.physical_couplings.is_empty() {
+            let classic = if model.physical_couplings().is_empty() {
                 None
             } else {
                 let coupling = CouplingChoice::Linear { reference_frequency: COUPLING_REF_DAMPING_FREQUENCY };
@@ -197,8 +197,8 @@ pub fn ice_cases(model: &Model) -> Result<Option<Vec<IceCaseResult>>, Error> {
 /// Why the classic coupling answers as it does, from the two runs' own figures: the coupling's twist swing through
 /// the ice in each run (the same torque swing over a larger twist is a softer coupling).
 fn classic_mechanism(model: &Model, physical: &TransientResult, classic: &TransientResult) -> String {
-    let Some((i, _)) = model.physical_couplings.first() else { return String::new() };
-    let name = format!("{} twist", model.elements[*i].name);
+    let Some((i, _)) = model.physical_coupling() else { return String::new() };
+    let name = format!("{} twist", model.elements[i].name);
     let swing = |r: &TransientResult| {
         let [a, b] = r.ice_window?;
         r.channel_range(&name, a, b).map(|(hi, lo)| hi - lo)

@@ -15,7 +15,7 @@ fn stiffness_label(k: &ElementKind) -> String {
             format!("{} MN·m/rad", num(stiffness / 1e6, 4))
         }
         ElementKind::DistributedShaft(s) => format!("{} MN·m/rad, distributed", num(s.static_stiffness() / 1e6, 4)),
-        ElementKind::CatalogueCoupling(c) => format!("C_Tstat {} MN·m/rad", num(c.static_stiffness / 1e6, 4)),
+        ElementKind::CatalogueCoupling(c) => format!("C_Tstat {} MN·m/rad", num(c.catalogue.static_stiffness / 1e6, 4)),
     }
 }
 

@@ -494,7 +494,7 @@ pub fn run_up_and_ice_svgs(r: &TransientResult) -> Result<Vec<String>, String> {
 pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, String> {
     let (ta, tb) = (r.time.first().copied().unwrap_or(0.0), r.time.last().copied().unwrap_or(1.0));
     let mut twist = Vec::new();
-    for (e, h) in &model.physical_couplings {
+    for (e, h) in &model.physical_couplings() {
         let name = &model.elements[*e].name;
         twist.extend(series(r, &format!("{name} twist"), &format!("{name} twist φ"), 1e3, None, Style::Line));
         // +φ_lim and −φ_lim as one dashed path; its joining segment lies on the plot's right edge
@@ -560,7 +560,7 @@ pub fn outputs(
         });
     }
     // thesis figures: hydraulic (coupling-M) and linear (coupling-ref), 12 and 36 cells
-    let cells_now = model.physical_couplings.first().map_or(36, |(_, h)| h.cells);
+    let cells_now = model.physical_coupling().map_or(36, |(_, h)| h.cells);
     for (cells, figs) in [(12usize, "5.4–5.10"), (36, "5.11–5.18")] {
         let m = model.with_cells(cells);
         let hyd = if cells == cells_now && matches!(opts.coupling, CouplingChoice::Hydraulic) {
@@ -644,7 +644,7 @@ pub fn thesis_figures(
         )?);
     }
     // 5.6 / 5.12 coupling twist with φ_lim
-    let lim = m.physical_couplings.first().map_or(0.07, |(_, h)| h.max_twist);
+    let lim = m.physical_coupling().map_or(0.07, |(_, h)| h.max_twist);
     let mut tw = vec![
         series(hyd, &format!("{coupling} twist"), "φ coupling-M", 1.0, full, Style::Line),
         series(lin, &format!("{coupling} twist"), "φ coupling-ref", 1.0, full, Style::Dashed),

@@ -160,9 +160,9 @@ pub fn linearise(model: &Model, opts: &TransientOptions, nonlinear: &TransientRe
         mechanisms: Mechanisms {
             propeller_speed: model.propeller.as_ref().map(|p| format!("{} speed", model.nodes[p.node].name)),
             engine_torque_limit: model.engine.as_ref().map(|e| e.torque_limit),
-            coupling: model.physical_couplings.first().map(|(i, c)| {
+            coupling: model.physical_coupling().map(|(i, c)| {
                 let springs = crate::coupling::hydraulic::statics::free_oil_stiffness(c);
-                (model.elements[*i].name.clone(), c.max_twist, c.catalogue.static_stiffness, springs)
+                (model.elements[i].name.clone(), c.max_twist, c.catalogue.static_stiffness, springs)
             }),
         },
     })

@@ -270,20 +270,18 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
         let ElementKind::CatalogueCoupling(c) = m.elements[i].kind.clone() else { continue };
         match opts.coupling {
             CouplingChoice::Linear { reference_frequency: w } => {
-                let classic = c.classic_linear(w);
+                let classic = c.catalogue.classic_linear(w);
                 m.elements[i].kind =
                     ElementKind::LinearCoupling { stiffness: classic.stiffness, damping: classic.damping };
             }
             CouplingChoice::Hydraulic => {
-                let phys = model.physical_couplings.iter().find(|(e, _)| *e == i).map(|(_, h)| h.clone()).ok_or_else(
-                    || {
-                        InputError::key(
-                            &model.source,
-                            format!("coupling `{}`.physical_model", m.elements[i].name),
-                            "missing: the hydraulic coupling needs a physical model file",
-                        )
-                    },
-                )?;
+                let phys = c.physical.clone().ok_or_else(|| {
+                    InputError::key(
+                        &model.source,
+                        format!("coupling `{}`.physical_model", m.elements[i].name),
+                        "missing: the hydraulic coupling needs a physical model file",
+                    )
+                })?;
                 let (End::Node(a), End::Node(b)) = (m.elements[i].from, m.elements[i].to) else {
                     return Err(
                         InputError::key(&model.source, "coupling", "a hydraulic coupling must join two nodes").into()

@@ -258,8 +258,13 @@ pub fn run_sweep_with(
 pub fn fingerprint(model: &Model, spec: &SweepSpec, base: &TransientOptions) -> String {
     let mut canonical = model.clone();
     canonical.source.clear();
-    for (_, c) in &mut canonical.physical_couplings {
-        c.source.clear();
+    for e in &mut canonical.elements {
+        if let crate::model::ElementKind::CatalogueCoupling(crate::coupling::CouplingRecord {
+            physical: Some(c), ..
+        }) = &mut e.kind
+        {
+            c.source.clear();
+        }
     }
     // the progress display is no part of the sweep's identity (its Debug text holds the display's state), nor
     // are the budgets: they change no result, they only end a run that cannot finish
