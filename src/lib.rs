@@ -5,7 +5,8 @@
 //! # A guided tour
 //!
 //! 1. **A model**: [`model::Model::from_toml`] or [`model::Model::from_file`] validates a drive-train file (every
-//!    key in the README's "Model file reference"); [`model::reference_model`] is the bundled synthetic ICE-1A vessel.
+//!    key in the README's "Model file reference"); [`model::Model::builder`] writes one in code through the same
+//!    validation; [`model::reference_model`] is the bundled synthetic ICE-1A vessel.
 //!    [`input`] reads every file format alike (regular files under a size limit, tables only where tables belong,
 //!    one-line errors naming the file, the key and the line).
 //! 2. **Assembly**: [`assembly::Assembly::new`] maps nodes, gears and the modal coordinates of distributed shafts
@@ -20,8 +21,8 @@
 //! 6. **The solver** ([`solver`]): Radau IIA (order 5) with events, dense output and statistics.
 //! 7. **Output** ([`report`]): tables, JSON, SVG plots and the HTML report; [`app`] is the command line.
 //!
-//! `cargo run --release --example chain_modes` (and `campbell_table`, `coupling_rig`, `ice_case`) shows each step
-//! in under 100 lines.
+//! `cargo run --release --example chain_modes` (and `model_in_code`, `campbell_table`, `coupling_rig`, `ice_case`)
+//! shows each step in under 100 lines.
 
 // Every public item is documented, physical quantities with their unit (clippy -D warnings enforces it).
 #![warn(missing_docs)]

@@ -134,7 +134,7 @@ pub struct DistributedShaftEntry {
     pub damping_ratio: f64,
 }
 
-fn default_shaft_modes() -> usize {
+pub(super) fn default_shaft_modes() -> usize {
     3
 }
 
@@ -195,6 +195,9 @@ pub enum CouplingEntry {
         /// `cells` (≥ 1, only with `physical_model`; default the parameter file's): number of cells of the
         /// physical model (its stiffness and nominal torque scale with it).
         cells: Option<usize>,
+        /// The physical model given in code ([`crate::model::ModelBuilder`]) instead of a `physical_model` file;
+        /// a file never sets it. `cells` and the catalogue check apply to it as to a file's.
+        physical_coupling: Option<Box<crate::coupling::hydraulic::HydraulicCoupling>>,
     },
 }
 
@@ -292,6 +295,7 @@ impl<'de> Deserialize<'de> for CouplingEntry {
                     outer_inertia: need(t.outer_inertia, "outer_inertia")?,
                     physical_model: t.physical_model,
                     cells: t.cells,
+                    physical_coupling: None,
                 })
             }
         }

@@ -3,9 +3,15 @@
 //! A drive train is a graph of named nodes (rotating inertias) joined by elements (shafts, distributed shafts,
 //! couplings) and gears. The reserved node name `ground` is a fixed (non-rotating) end. Every key is
 //! documented with its unit, default and an example in the README's "Model file reference".
+//!
+//! A model can also be written in code with [`Model::builder`] ([`ModelBuilder`]): it fills the same
+//! [`file`](mod@file) sections and goes through the same validation, with the same messages.
 
+mod builder;
 pub mod file;
 mod validate;
+
+pub use builder::{BUILDER_SOURCE, ModelBuilder, PhysicalModel};
 
 pub use crate::input::{MAGNITUDE_RANGE, read};
 

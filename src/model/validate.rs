@@ -16,6 +16,11 @@ pub(super) fn parse(text: &str, source: &str) -> Result<Model, InputError> {
     }
     let de = toml::Deserializer::parse(text).map_err(|e| syntax_error(text, source, &e))?;
     let raw: ModelFile = serde_path_to_error::deserialize(de).map_err(|e| structure_error(text, source, e))?;
+    validate(raw, source)
+}
+
+/// Validate the sections of a model, however they were written (a parsed file or [`super::ModelBuilder`]).
+pub(super) fn validate(raw: ModelFile, source: &str) -> Result<Model, InputError> {
     Validator { file: source, index: Default::default() }.model(raw)
 }
 
@@ -210,6 +215,7 @@ impl Validator<'_> {
                     outer_inertia,
                     physical_model,
                     cells,
+                    physical_coupling,
                 } => {
                     let name = self.name(&format!("{base}.name"), name)?;
                     unique(&format!("{base}.name"), &name)?;
@@ -229,9 +235,19 @@ impl Validator<'_> {
                     if let End::Node(k) = t {
                         nodes[k].inertia += cat.outer_inertia;
                     }
-                    if let Some(path) = physical_model {
-                        let hc = self.physical_model(&format!("{base}.physical_model"), path, *cells, &cat)?;
-                        physical.push((elements.len(), hc));
+                    let key = format!("{base}.physical_model");
+                    let hc = match (physical_model, physical_coupling) {
+                        (Some(_), Some(_)) => {
+                            return Err(
+                                self.err(key, "give a physical_model file or a physical coupling in code, not both")
+                            );
+                        }
+                        (Some(path), None) => Some(self.physical_model(&key, path)?),
+                        (None, Some(hc)) => Some((**hc).clone()),
+                        (None, None) => None,
+                    };
+                    if let Some(hc) = hc {
+                        physical.push((elements.len(), self.physical_fit(&key, hc, *cells, &cat)?));
                     } else if cells.is_some() {
                         return Err(self.err(format!("{base}.cells"), "is only used with physical_model"));
                     }
@@ -341,13 +357,7 @@ impl Validator<'_> {
 
     /// Load a coupling's physical model: a path relative to the model file; for a bundled model, the bundled
     /// coupling file of that name.
-    fn physical_model(
-        &self,
-        key: &str,
-        path: &str,
-        cells: Option<usize>,
-        cat: &CatalogueCoupling,
-    ) -> R<crate::coupling::hydraulic::HydraulicCoupling> {
+    fn physical_model(&self, key: &str, path: &str) -> R<crate::coupling::hydraulic::HydraulicCoupling> {
         use crate::coupling::hydraulic::{BC_110_SOURCE, BC_110_TOML, HydraulicCoupling};
         let bundled = self.file.ends_with("(bundled)");
         let hc = if bundled && path == "bc_110_10_45.toml" {
@@ -385,6 +395,17 @@ impl Validator<'_> {
                 e => e,
             })?
         };
+        Ok(hc)
+    }
+
+    /// A physical model (from a file or given in code) with `cells` applied, checked against its catalogue data.
+    fn physical_fit(
+        &self,
+        key: &str,
+        hc: crate::coupling::hydraulic::HydraulicCoupling,
+        cells: Option<usize>,
+        cat: &CatalogueCoupling,
+    ) -> R<crate::coupling::hydraulic::HydraulicCoupling> {
         let hc = match cells {
             Some(0) => return Err(self.err(key.replace("physical_model", "cells"), "must be ≥ 1, got 0")),
             Some(n) => hc.with_cells(n),

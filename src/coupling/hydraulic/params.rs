@@ -203,6 +203,89 @@ impl Default for LimiterSection {
     }
 }
 
+impl CatalogueSection {
+    /// The catalogue data `catalogue` with the slit's radial clearance ΔK_r \[m\] and the spring width w \[m\],
+    /// without the reported extras (the file's defaults).
+    pub fn new(catalogue: &CatalogueCoupling, radial_clearance: f64, spring_width: f64) -> Self {
+        CatalogueSection {
+            static_stiffness: catalogue.static_stiffness,
+            characteristic_frequency: catalogue.characteristic_frequency,
+            nominal_torque: catalogue.nominal_torque,
+            inner_inertia: catalogue.inner_inertia,
+            outer_inertia: catalogue.outer_inertia,
+            radial_clearance,
+            spring_width,
+            outer_diameter: None,
+            coupling_width: None,
+            damping_torque_per_pressure: None,
+            nominal_twist: None,
+        }
+    }
+}
+
+impl SpringSection {
+    /// A spring of Young's modulus `youngs_modulus` E \[Pa\] and density ρ [kg/m³] with the file's defaults
+    /// (ξ = 0.01, no retained flexible modes, 10 load points, exact constraints).
+    pub fn new(youngs_modulus: f64, density: f64) -> Self {
+        SpringSection {
+            youngs_modulus,
+            density,
+            modal_damping_ratio: default_xi(),
+            modes: 0,
+            load_points: default_points(),
+            connection: ConnectionKind::default(),
+            tip_stiffness: None,
+            clamp_stiffness: None,
+            clamp_rotation_stiffness: None,
+        }
+    }
+}
+
+impl OilSection {
+    /// Oil of density ρ [kg/m³], kinematic viscosity ν [m²/s], bulk modulus β \[Pa\], vapour and mean chamber
+    /// pressures (absolute) \[Pa\], with the file's defaults (no entrained air, nucleus fraction 1e-7).
+    pub fn new(
+        density: f64,
+        kinematic_viscosity: f64,
+        bulk_modulus: f64,
+        vapour_pressure: f64,
+        mean_pressure: f64,
+    ) -> Self {
+        OilSection {
+            density,
+            kinematic_viscosity,
+            bulk_modulus,
+            air_fraction: 0.0,
+            nucleus_fraction: default_nucleus(),
+            vapour_pressure,
+            mean_pressure,
+        }
+    }
+}
+
+impl SlitSection {
+    /// A slit given by its discharge coefficient C_d [-], with the file's defaults (laminar-turbulent law,
+    /// length h, fit pressure 5e6 Pa).
+    pub fn with_discharge_coefficient(discharge_coefficient: f64) -> Self {
+        SlitSection {
+            law: SlitLawKind::default(),
+            discharge_coefficient: Some(discharge_coefficient),
+            effective_area: None,
+            length: None,
+            fit_pressure: default_fit(),
+        }
+    }
+
+    /// A slit given by its effective orifice area C_d·A \[m²\], with the file's defaults otherwise.
+    pub fn with_effective_area(effective_area: f64) -> Self {
+        SlitSection {
+            discharge_coefficient: None,
+            effective_area: Some(effective_area),
+            ..Self::with_discharge_coefficient(0.0)
+        }
+    }
+}
+
 /// The whole coupling parameter file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -295,7 +378,14 @@ pub struct HydraulicCoupling {
     pub limiter_fraction: f64,
     /// Limiter damping per stiffness \[s\].
     pub limiter_damping_per_stiffness: f64,
+    /// Private, so that a `HydraulicCoupling` is made only by [`HydraulicCoupling::from_sections`] (and the file
+    /// readers built on it): the `expect`s on the validated dimensions ([`HydraulicCoupling::beam`]) rest on it.
+    checked: Checked,
 }
+
+/// The mark of a coupling that went through the validation (a private, empty field).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Checked;
 
 impl HydraulicCoupling {
     /// Read and validate a coupling parameter file.
@@ -313,7 +403,38 @@ impl HydraulicCoupling {
         let de = toml::Deserializer::parse(text).map_err(|e| crate::input::syntax_error(text, source, &e))?;
         let raw: CouplingFile =
             serde_path_to_error::deserialize(de).map_err(|e| crate::input::structure_error(text, source, e))?;
-        validate(raw, source)
+        Self::from_sections(raw, source)
+    }
+
+    /// Validate the sections of a coupling parameter file written in code: the checks of
+    /// [`HydraulicCoupling::from_toml`], with its messages; `source` names the coupling in them (e.g.
+    /// `"<builder>"`). This and the file readers are the only ways to make a `HydraulicCoupling`, so every one
+    /// met the checks (the fields stay public for reading and for studies that vary them; the `with_*` copies
+    /// do not check, [`HydraulicCoupling::try_with_spring_height`] does).
+    ///
+    /// ```
+    /// use torvib::coupling::hydraulic::{HydraulicCoupling, bc_110, params::CouplingFile};
+    /// let text = torvib::coupling::hydraulic::BC_110_TOML;
+    /// let sections: CouplingFile = toml::from_str(text).unwrap();
+    /// let c = HydraulicCoupling::from_sections(sections, torvib::coupling::hydraulic::BC_110_SOURCE).unwrap();
+    /// assert_eq!(c, bc_110());
+    /// ```
+    pub fn from_sections(sections: CouplingFile, source: &str) -> Result<Self, InputError> {
+        validate(sections, source)
+    }
+
+    /// A copy with another spring height h \[m\], checked as the file's `geometry.spring_height` is (positive,
+    /// thinner than the cell pitch 2π·r1/n, shorter than the spring length r2 − r1); the error names that key.
+    pub fn try_with_spring_height(&self, h: f64) -> Result<Self, InputError> {
+        let h = check_spring_height(
+            &self.source,
+            "geometry.spring_height",
+            h,
+            self.inner_radius,
+            self.outer_radius,
+            self.cells,
+        )?;
+        Ok(self.with_spring_height(h))
     }
 
     /// Effective spring length L = r2 − r1 (eq A.1) \[m\].
@@ -379,6 +500,11 @@ impl HydraulicCoupling {
     }
 
     /// The spring as a free-free Euler–Bernoulli beam.
+    ///
+    /// # Panics
+    ///
+    /// Never for a coupling as validated, or as changed by [`HydraulicCoupling::try_with_spring_height`]; only
+    /// when a public dimension (r1, r2, h, w, E, ρ) was overwritten by hand with a value the file would refuse.
     pub fn beam(&self) -> crate::beam::FreeFreeBeam {
         crate::beam::FreeFreeBeam::new(
             self.spring_length(),
@@ -442,6 +568,24 @@ impl HydraulicCoupling {
     }
 }
 
+/// A spring height h \[m\] that fits its cell: in the magnitude range, thinner than the pitch 2π·r1/n at the
+/// inner radius and shorter than the spring r2 − r1 (r1 < r2 and n ≥ 1 already checked); `key` is named.
+fn check_spring_height(source: &str, key: &str, h: f64, r1: f64, r2: f64, cells: usize) -> Result<f64, InputError> {
+    let err = |msg: String| InputError::key(source, key, msg);
+    let (lo, hi) = crate::input::MAGNITUDE_RANGE;
+    if !(h.is_finite() && (lo..=hi).contains(&h)) {
+        return Err(err(format!("must be a finite number in {lo:e} … {hi:e}, got {h}")));
+    }
+    let pitch = 2.0 * std::f64::consts::PI * r1 / cells as f64;
+    if h >= pitch {
+        return Err(err(format!("spring height {h} m does not fit: the cell pitch at r1 is 2π·r1/n = {pitch:.6} m")));
+    }
+    if h >= r2 - r1 {
+        return Err(err(format!("spring height {h} m is not smaller than the spring length {} m", r2 - r1)));
+    }
+    Ok(h)
+}
+
 fn validate(raw: CouplingFile, source: &str) -> Result<HydraulicCoupling, InputError> {
     let err = |key: &str, msg: String| InputError::key(source, key, msg);
     // the model files' magnitude bound: nothing computed from these numbers may overflow
@@ -493,22 +637,9 @@ fn validate(raw: CouplingFile, source: &str) -> Result<HydraulicCoupling, InputE
     }
     let h1 = pos("geometry.spring_height_inner", g.spring_height_inner)?;
     let h2 = pos("geometry.spring_height_outer", g.spring_height_outer)?;
-    let h = match g.spring_height {
-        Some(v) => pos("geometry.spring_height", v)?,
-        None => 0.5 * (h1 + h2),
-    };
-    // the spring must fit in its cell: thinner than the pitch 2π·r1/n at the inner radius, shorter than r2 − r1
-    let pitch = 2.0 * std::f64::consts::PI * r1 / g.cells as f64;
     let key_h = if g.spring_height.is_some() { "geometry.spring_height" } else { "geometry.spring_height_inner" };
-    if h >= pitch {
-        return Err(err(
-            key_h,
-            format!("spring height {h} m does not fit: the cell pitch at r1 is 2π·r1/n = {pitch:.6} m"),
-        ));
-    }
-    if h >= r2 - r1 {
-        return Err(err(key_h, format!("spring height {h} m is not smaller than the spring length {} m", r2 - r1)));
-    }
+    let h = check_spring_height(source, key_h, g.spring_height.unwrap_or(0.5 * (h1 + h2)), r1, r2, g.cells)?;
+    let pitch = 2.0 * std::f64::consts::PI * r1 / g.cells as f64;
     let lim = [
         pos("geometry.limiter_gap", g.limiter_gap)?,
         pos("geometry.limiter_length", g.limiter_length)?,
@@ -636,6 +767,7 @@ fn validate(raw: CouplingFile, source: &str) -> Result<HydraulicCoupling, InputE
         fit_pressure,
         limiter_fraction: fraction,
         limiter_damping_per_stiffness: damping_per,
+        checked: Checked,
     };
     if hc.chamber_volume() <= 0.0 {
         return Err(err(
