@@ -12,6 +12,6 @@ pub use catalogue::CatalogueCoupling;
 pub struct CouplingRecord {
     /// Catalogue data (C_Tstat, ω0, T_KN, member inertias).
     pub catalogue: CatalogueCoupling,
-    /// The physical model (`physical_model = "…"`), if given.
-    pub physical: Option<hydraulic::HydraulicCoupling>,
+    /// The physical model (`physical_model = "…"`), if given (boxed: it is large beside the other elements).
+    pub physical: Option<Box<hydraulic::HydraulicCoupling>>,
 }

@@ -275,7 +275,7 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
                     ElementKind::LinearCoupling { stiffness: classic.stiffness, damping: classic.damping };
             }
             CouplingChoice::Hydraulic => {
-                let phys = c.physical.clone().ok_or_else(|| {
+                let phys = c.physical.clone().map(|h| *h).ok_or_else(|| {
                     InputError::key(
                         &model.source,
                         format!("coupling `{}`.physical_model", m.elements[i].name),
