@@ -5,9 +5,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use torvib::coupling::hydraulic::rig::calibrate::{CalibrationOptions, calibrate, default_grid};
+use torvib::coupling::hydraulic::rig::{RigOptions, amplitude};
 use torvib::coupling::hydraulic::{bc_110, bc_110_thesis};
-use torvib::rig::calibrate::{CalibrationOptions, calibrate, default_grid};
-use torvib::rig::{RigOptions, amplitude};
 
 fn calibration(c: &mut Criterion) {
     let start = bc_110_thesis();

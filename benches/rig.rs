@@ -4,7 +4,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use torvib::coupling::hydraulic::bc_110;
-use torvib::rig::{RigOptions, run_point, studies::catalogue_frequencies};
+use torvib::coupling::hydraulic::rig::{RigOptions, run_point, studies::catalogue_frequencies};
 
 fn rig_sweep(c: &mut Criterion) {
     let coupling = bc_110();

@@ -3,9 +3,9 @@
 //! Run: `cargo run --release --example coupling_rig`
 
 use std::time::Instant;
+use torvib::coupling::hydraulic::rig::studies::catalogue_frequencies;
+use torvib::coupling::hydraulic::rig::{RigOptions, sweep};
 use torvib::coupling::hydraulic::{bc_110, statics};
-use torvib::rig::studies::catalogue_frequencies;
-use torvib::rig::{RigOptions, sweep};
 
 fn main() {
     let c = bc_110();

@@ -7,10 +7,10 @@
 //! (limiter 7.056e10 N·m/rad, bumper one third of it). The calibration to the catalogue starts from the thesis's
 //! variant file (data/bc_110_10_45_thesis.toml) and fits h, C_d·A, the air fraction and the slit length.
 
-use torvib::beam::Mode;
+use torvib::coupling::hydraulic::beam::Mode;
+use torvib::coupling::hydraulic::rig::calibrate::{CalibrationOptions, calibrate, default_grid};
 use torvib::coupling::hydraulic::{bc_110_thesis, statics};
 use torvib::report::{Table, num};
-use torvib::rig::calibrate::{CalibrationOptions, calibrate, default_grid};
 
 fn main() {
     let c = bc_110_thesis();

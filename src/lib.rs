@@ -4,22 +4,29 @@
 //!
 //! # A guided tour
 //!
-//! 1. **A model**: [`model::Model::from_toml`] or [`model::Model::from_file`] validates a drive-train file (every
+//! 1. **Elements** ([`element`]): every elastic element — a [`element::Spring`] (shaft, linear coupling, the classic
+//!    model of a catalogue coupling), a distributed [`shaft::UniformShaft`], a [`coupling::CatalogueCoupling`] —
+//!    gives its stamp K, C, M at a frequency, its time-domain forces (whose Jacobian the stamp is), its strain
+//!    energy element by element and its outputs. The nonlinear elements of the time domain follow the same shape:
+//!    the hydraulic coupling ([`coupling::hydraulic::element`]: its cells, chambers, slit, limiter and events,
+//!    used as it is by the rig and the drive train) and the propeller law ([`propeller`]).
+//! 2. **A model**: [`model::Model::from_toml`] or [`model::Model::from_file`] validates a drive-train file (every
 //!    key in the README's "Model file reference"); [`model::Model::builder`] writes one in code through the same
 //!    validation; [`model::reference_model`] is the bundled synthetic ICE-1A vessel.
 //!    [`input`] reads every file format alike (regular files under a size limit, tables only where tables belong,
 //!    one-line errors naming the file, the key and the line).
-//! 2. **Assembly**: [`assembly::Assembly::new`] maps nodes, gears and the modal coordinates of distributed shafts
-//!    ([`shaft`], [`beam`]) to DOFs and builds M, C, K on one sparse pattern.
-//! 3. **Linear analyses** ([`linear`]): `modes`, `campbell`, `margin_check`, transfer functions and the forced
+//! 3. **Assembly**: [`assembly::Assembly::new`] maps nodes, gears and the modal coordinates of distributed shafts
+//!    to DOFs and loops over the elements, scattering their stamps into M, C, K on one sparse pattern.
+//! 4. **Linear analyses** ([`linear`]): `modes`, `campbell`, `margin_check`, transfer functions and the forced
 //!    response, each returning a result struct with its residuals.
-//! 4. **The coupling** ([`coupling`]): the catalogue's C_Tdyn and κ, and the physical hydraulic model
-//!    ([`coupling::hydraulic`]) with its statics and linearisation; [`rig`] measures it in the time domain.
-//! 5. **Ice** ([`ice`]): the rules' Q_max and torque sequences; [`engine`] and [`propeller`] the sources and sinks;
+//! 5. **The coupling** ([`coupling`]): the catalogue's C_Tdyn and κ, and the physical hydraulic model
+//!    ([`coupling::hydraulic`]) with its statics and linearisation, the leaf spring's exact beam modes
+//!    ([`coupling::hydraulic::beam`]); [`coupling::hydraulic::rig`] measures it in the time domain.
+//! 6. **Ice** ([`ice`]): the rules' Q_max and torque sequences; [`engine`] and [`propeller`] the sources and sinks;
 //!    [`transient::run`] the drive train from rest through the ice, [`transient::linearised`] the linear answers,
 //!    [`transient::sweep`] sweeps and shards.
-//! 6. **The solver** ([`solver`]): Radau IIA (order 5) with events, dense output and statistics.
-//! 7. **Output** ([`report`]): tables, JSON, SVG plots and the HTML report; [`app`] is the command line.
+//! 7. **The solver** ([`solver`]): Radau IIA (order 5) with events, dense output and statistics.
+//! 8. **Output** ([`report`]): tables, JSON, SVG plots and the HTML report; [`app`] is the command line.
 //!
 //! `cargo run --release --example chain_modes` (and `model_in_code`, `campbell_table`, `coupling_rig`, `ice_case`)
 //! shows each step in under 100 lines.
@@ -29,7 +36,6 @@
 // Index loops over matrices read like the mathematics they implement.
 #![allow(clippy::needless_range_loop)]
 
-pub mod beam;
 pub mod element;
 pub mod error;
 pub mod ice;
@@ -46,6 +52,5 @@ pub mod linear;
 pub mod model;
 pub mod propeller;
 pub mod report;
-pub mod rig;
 pub mod shaft;
 pub mod transient;

@@ -5,7 +5,7 @@ mod beam_support;
 
 use beam_support::{composite_rule, hurwitz_zeta, reference_roots};
 use std::f64::consts::PI;
-use torvib::beam::{BeamError, Dof, DofKind, FreeFreeBeam, MAX_MODES, Mode};
+use torvib::coupling::hydraulic::beam::{BeamError, Dof, DofKind, FreeFreeBeam, MAX_MODES, Mode};
 
 /// Steel-like spring: L = 0.23 m, EI = 412 N·m², ρA = 3.1 kg/m (values arbitrary, not 1).
 fn spring() -> FreeFreeBeam {

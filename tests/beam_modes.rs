@@ -4,7 +4,7 @@
 mod beam_support;
 
 use beam_support::{composite_rule, gauss_legendre, reference_shapes};
-use torvib::beam::{BeamError, FlexibleMode, FreeFreeBeam, Mode};
+use torvib::coupling::hydraulic::beam::{BeamError, FlexibleMode, FreeFreeBeam, Mode};
 
 fn sci(v: &[f64]) -> String {
     v.iter().map(|x| format!("{x:.1e}")).collect::<Vec<_>>().join(" ")

@@ -1,6 +1,6 @@
 //! The `torvib beam` result: JSON contract, physics of its numbers, table, bad input.
 
-use torvib::beam::{BeamError, BeamReport, MAX_MODES, RectangularBeam};
+use torvib::coupling::hydraulic::beam::{BeamError, BeamReport, MAX_MODES, RectangularBeam};
 
 /// The thesis' spring (Tables A.3–A.4, calibrated height 26.3 mm of its §4.2).
 fn thesis_spring() -> RectangularBeam {

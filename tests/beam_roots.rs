@@ -4,7 +4,7 @@ mod beam_support;
 
 use beam_support::{reference_offsets, reference_roots};
 use std::f64::consts::FRAC_PI_2;
-use torvib::beam::{BeamError, FrequencyRoot, MAX_MODE_NUMBER, root_kl, roots_kl};
+use torvib::coupling::hydraulic::beam::{BeamError, FrequencyRoot, MAX_MODE_NUMBER, root_kl, roots_kl};
 
 /// The values quoted in DESIGN.md (Blevins Table 8-1 to 15 digits).
 #[test]

@@ -5,7 +5,7 @@
 mod beam_support;
 
 use beam_support::composite_rule;
-use torvib::beam::{BeamError, Dof, TaperedBeam};
+use torvib::coupling::hydraulic::beam::{BeamError, Dof, TaperedBeam};
 
 fn spring(h1: f64, h2: f64) -> TaperedBeam {
     TaperedBeam { length: 0.372, height_start: h1, height_end: h2, width: 0.1, youngs_modulus: 200e9, density: 7850.0 }

@@ -8,9 +8,11 @@
 //! - bad bounds and impossible fits end with the exit statuses of the contract.
 
 use std::process::Command;
+use torvib::coupling::hydraulic::rig::calibrate::{
+    Bounded, CalibrationOptions, Parameter, Target, calibrate_to, default_grid,
+};
+use torvib::coupling::hydraulic::rig::{RigOptions, amplitude, sweep};
 use torvib::coupling::hydraulic::{self, HydraulicCoupling};
-use torvib::rig::calibrate::{Bounded, CalibrationOptions, Parameter, Target, calibrate_to, default_grid};
-use torvib::rig::{RigOptions, amplitude, sweep};
 
 fn torvib(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_torvib")).args(args).output().expect("run torvib");

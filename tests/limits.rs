@@ -319,17 +319,20 @@ fn no_progress_display_reaches_a_stderr_that_is_not_a_terminal() {
 fn every_time_domain_run_has_budgets_by_default() {
     let t = transient::TransientOptions::default();
     assert_eq!((t.max_steps, t.max_wall_time), (transient::DEFAULT_MAX_STEPS, transient::DEFAULT_MAX_WALL_TIME));
-    let r = torvib::rig::RigOptions::default();
+    let r = torvib::coupling::hydraulic::rig::RigOptions::default();
     assert_eq!(
         (r.max_steps, r.max_wall_time),
-        (torvib::rig::DEFAULT_RIG_MAX_STEPS, torvib::rig::DEFAULT_RIG_MAX_WALL_TIME)
+        (
+            torvib::coupling::hydraulic::rig::DEFAULT_RIG_MAX_STEPS,
+            torvib::coupling::hydraulic::rig::DEFAULT_RIG_MAX_WALL_TIME
+        )
     );
     // a rig run (rig, calibrate, studies) with its budget spent: the statistics in the error
     let c = torvib::coupling::hydraulic::bc_110();
-    let opts = torvib::rig::RigOptions { max_steps: 200, ..Default::default() };
-    let e = torvib::rig::run_point(&c, 69.0, &opts).unwrap_err().to_string();
+    let opts = torvib::coupling::hydraulic::rig::RigOptions { max_steps: 200, ..Default::default() };
+    let e = torvib::coupling::hydraulic::rig::run_point(&c, 69.0, &opts).unwrap_err().to_string();
     assert!(e.contains("step budget spent") && e.contains("200 step attempts") && e.contains("201 steps"), "{e}");
-    let opts = torvib::rig::RigOptions { max_wall_time: 1e-3, ..Default::default() };
-    let e = torvib::rig::run_point(&c, 69.0, &opts).unwrap_err().to_string();
+    let opts = torvib::coupling::hydraulic::rig::RigOptions { max_wall_time: 1e-3, ..Default::default() };
+    let e = torvib::coupling::hydraulic::rig::run_point(&c, 69.0, &opts).unwrap_err().to_string();
     assert!(e.contains("wall-clock budget spent") && e.contains("solver statistics"), "{e}");
 }

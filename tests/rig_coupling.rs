@@ -3,8 +3,8 @@
 mod common;
 
 use common::{temp_file, torvib};
+use torvib::coupling::hydraulic::rig::{RigOptions, run_point, sweep};
 use torvib::coupling::hydraulic::{self, CellModel, HydraulicCoupling, linear, statics};
-use torvib::rig::{RigOptions, run_point, sweep};
 
 fn coupling() -> HydraulicCoupling {
     hydraulic::bc_110()

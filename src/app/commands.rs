@@ -4,6 +4,7 @@ use super::limits as lim;
 use super::output::Staged;
 use super::{CalibrateArgs, Cli, Command, ConditionArg, CouplingArg, IceArgs, OutputArgs, RigArgs};
 use crate::assembly::Assembly;
+use crate::coupling::hydraulic::rig::{self, RigOptions};
 use crate::coupling::hydraulic::{self, HydraulicCoupling};
 use crate::error::{Error, InputError};
 use crate::linear::{self, ModeOptions, OrderLine};
@@ -12,7 +13,6 @@ use crate::report::coupling as rc;
 use crate::report::html::{Section, page};
 use crate::report::transient as rt;
 use crate::report::{Table, linear as rl, num, plot};
-use crate::rig::{self, RigOptions};
 use crate::transient::TransientOptions;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -83,9 +83,11 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
         Command::Rig { coupling, rig, out } => rig_command(coupling, &rig, &out),
         Command::Calibrate { coupling, fit, out } => calibrate(coupling, &fit, &out),
         Command::Studies { coupling, out, quick, quiet } => studies(coupling, &out, quick, quiet),
-        Command::Beam { length, height, width, youngs_modulus, density, modes, out } => {
-            beam(crate::beam::RectangularBeam { length, height, width, youngs_modulus, density }, modes, &(&out).into())
-        }
+        Command::Beam { length, height, width, youngs_modulus, density, modes, out } => beam(
+            crate::coupling::hydraulic::beam::RectangularBeam { length, height, width, youngs_modulus, density },
+            modes,
+            &(&out).into(),
+        ),
     }
 }
 
@@ -464,9 +466,13 @@ fn forced(
     finish(out, text, rl::forced_json(&fr), Some(&t), Some(&draw), 0)
 }
 
-fn beam(input: crate::beam::RectangularBeam, modes: usize, out: &OutputArgs) -> Result<Outcome, Error> {
-    use crate::beam::BeamError;
-    let report = crate::beam::BeamReport::new(&input, modes).map_err(|e| {
+fn beam(
+    input: crate::coupling::hydraulic::beam::RectangularBeam,
+    modes: usize,
+    out: &OutputArgs,
+) -> Result<Outcome, Error> {
+    use crate::coupling::hydraulic::beam::BeamError;
+    let report = crate::coupling::hydraulic::beam::BeamReport::new(&input, modes).map_err(|e| {
         let arg = match &e {
             BeamError::InvalidParameter { name, .. } => format!("--{}", name.replace('_', "-")),
             BeamError::TooManyModes { .. } | BeamError::ModeTooHigh { .. } => "--modes".into(),
@@ -561,7 +567,7 @@ fn coupling_info(path: Option<PathBuf>, out: &OutputArgs) -> Result<Outcome, Err
         "spring_height_calibrated": c.spring_height_calibrated,
         "static_stiffness_free_oil": hydraulic::statics::free_oil_stiffness(&c),
         "static_stiffness_trapped_oil": hydraulic::statics::trapped_oil_stiffness(&c),
-        "first_spring_mode_rad_s": c.beam().natural_frequency(crate::beam::Mode::Flexible(1)).ok(),
+        "first_spring_mode_rad_s": c.beam().natural_frequency(crate::coupling::hydraulic::beam::Mode::Flexible(1)).ok(),
     });
     finish(out, t.render(), doc, Some(&t), None, 0)
 }

@@ -3,10 +3,10 @@
 
 use super::plot::{PlotResult, Series, Style, line_chart};
 use super::table::{Table, num};
+use crate::coupling::hydraulic::rig::RigPoint;
+use crate::coupling::hydraulic::rig::calibrate::Calibration;
+use crate::coupling::hydraulic::rig::studies::{StaticStudy, SweepStudy};
 use crate::coupling::hydraulic::{HydraulicCoupling, statics};
-use crate::rig::RigPoint;
-use crate::rig::calibrate::Calibration;
-use crate::rig::studies::{StaticStudy, SweepStudy};
 use serde_json::{Value, json};
 
 /// The parameter and derived-value table.
@@ -30,7 +30,7 @@ pub fn parameters_table(c: &HydraulicCoupling) -> Table {
     if let Some(k) = statics::trapped_oil_stiffness(c) {
         row("springs + trapped oil", k, "N·m/rad", "closed form");
     }
-    if let Ok(w) = c.beam().natural_frequency(crate::beam::Mode::Flexible(1)) {
+    if let Ok(w) = c.beam().natural_frequency(crate::coupling::hydraulic::beam::Mode::Flexible(1)) {
         row("first free-free spring mode", w, "rad/s", "Euler–Bernoulli");
     }
     row("phi_lim", c.max_twist, "rad", "Table A.2");
@@ -321,20 +321,21 @@ pub fn chamber_plots(points: &[RigPoint], title: &str) -> Result<Vec<String>, St
     let phase = |p: &RigPoint| -> Vec<f64> {
         p.samples.iter().map(|s| s.t * p.omega / (2.0 * std::f64::consts::PI) * 360.0).collect()
     };
-    let mk = |ylabel: &str, name: &str, f: &dyn Fn(&crate::rig::LoopSample) -> f64| -> PlotResult {
-        let series: Vec<Series> = points
-            .iter()
-            .map(|p| {
-                Series::new(
-                    format!("ω = {} rad/s", num(p.omega, 4)),
-                    &phase(p),
-                    &p.samples.iter().map(f).collect::<Vec<_>>(),
-                    Style::Line,
-                )
-            })
-            .collect();
-        line_chart(&format!("{name} — {title}"), "phase of the cycle [deg]", ylabel, &series, false)
-    };
+    let mk =
+        |ylabel: &str, name: &str, f: &dyn Fn(&crate::coupling::hydraulic::rig::LoopSample) -> f64| -> PlotResult {
+            let series: Vec<Series> = points
+                .iter()
+                .map(|p| {
+                    Series::new(
+                        format!("ω = {} rad/s", num(p.omega, 4)),
+                        &phase(p),
+                        &p.samples.iter().map(f).collect::<Vec<_>>(),
+                        Style::Line,
+                    )
+                })
+                .collect();
+            line_chart(&format!("{name} — {title}"), "phase of the cycle [deg]", ylabel, &series, false)
+        };
     Ok(vec![
         mk("slit flow A→B [L/s]", "Slit flow", &|s| s.chamber.flow * 1e3)?,
         mk("p_A − p_B [bar]", "Pressure difference", &|s| s.chamber.pressure_difference / 1e5)?,

@@ -2,7 +2,7 @@
 //! engine with its governor, the propeller law and the ice torque, as one ODE for the built-in solver.
 //!
 //! Physical states: x = [q, v, cells…, I, energy integrals] — q the assembly's DOFs (node angles, shaft modal
-//! coordinates), v their rates, per modelled coupling cell [η, η̇, ζ_A, ζ_B] (module [`crate::rig`]'s
+//! coordinates), v their rates, per modelled coupling cell [η, η̇, ζ_A, ζ_B] (module [`crate::coupling::hydraulic::rig`]'s
 //! compressed volumes), the governor's integrator I, and seven energy integrals (engine work, propeller-law
 //! work, ice work, linear damping, slit, spring modal damping and limiter damping).
 //!

@@ -2,7 +2,7 @@
 //! the Hurwitz zeta function (independent of the code under test).
 #![allow(dead_code)] // each test file uses a subset
 
-use torvib::beam::{Dof, DofKind};
+use torvib::coupling::hydraulic::beam::{Dof, DofKind};
 
 /// (n, β_nL) from the mpmath roots of cosh x cos x = 1 (tests/data/beam/make_reference.py).
 pub fn reference_roots() -> Vec<(usize, f64)> {

@@ -12,7 +12,7 @@
 //! f_j = Δp·A_j, A_j = L·w/i (thesis eqs 3.61–3.63, the spring as i pistons).
 //!
 //! The beam is represented by its two rigid-body modes and N flexible modes η plus the exact residual
-//! flexibility G of the modes above N (module [`crate::beam`]). With d = [connection dofs c; load points p],
+//! flexibility G of the modes above N (module [`crate::coupling::hydraulic::beam`]). With d = [connection dofs c; load points p],
 //! u_d = R_dᵀη + G·F_d. Exact constraints give the connection forces
 //!
 //! ```text
@@ -32,7 +32,7 @@
 //! pressure's generalised force per unit Δp is exactly g_p, so the model conserves energy), and s_p.
 
 use super::HydraulicCoupling;
-use crate::beam::{Dof, Mode};
+use crate::coupling::hydraulic::beam::{Dof, Mode};
 use faer::Mat;
 
 /// The condensed constant matrices of one cell.

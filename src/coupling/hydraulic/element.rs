@@ -1,10 +1,10 @@
 //! The hydraulic coupling as one element of a time-domain model, used as it is by the test rig
-//! ([`crate::rig`]) and by the drive train ([`crate::transient`]): its state layout, the chambers, the slit,
+//! ([`crate::coupling::hydraulic::rig`]) and by the drive train ([`crate::transient`]): its state layout, the chambers, the slit,
 //! the twist limiter with its contact events, and its stored energy.
 //!
 //! The element joins two members with angles θ1 (inner, engine side) and θ2 (outer). Its own states are, per
 //! modelled cell k, one block `[η (nm), η̇ (nm), ζ_A, ζ_B]`: the cell's modal coordinates, their rates, and the
-//! chambers' compressed oil volumes in pressure units (see [`crate::rig`]'s module doc for why ζ). Each modelled
+//! chambers' compressed oil volumes in pressure units (see [`crate::coupling::hydraulic::rig`]'s module doc for why ζ). Each modelled
 //! cell stands for n/modelled identical cells (thesis eq 3.6).
 //!
 //! The oil balance of chamber A is ζ̇_A + (β/V0)·g_pᵀq̇ = −(β/V0)·Q with q = [θ1, θ2, η] and Q the slit flow.

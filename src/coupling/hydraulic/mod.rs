@@ -11,11 +11,13 @@
 //! n identical cells deform alike (thesis eq 3.6): one cell is modelled and its forces scaled by n (shown by
 //! a test to equal modelling every cell).
 
+pub mod beam;
 pub mod cell;
 pub mod element;
 pub mod linear;
 pub mod oil;
 pub mod params;
+pub mod rig;
 pub mod statics;
 
 pub use cell::CellModel;

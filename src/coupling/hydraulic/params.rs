@@ -505,8 +505,8 @@ impl HydraulicCoupling {
     ///
     /// Never for a coupling as validated, or as changed by [`HydraulicCoupling::try_with_spring_height`]; only
     /// when a public dimension (r1, r2, h, w, E, ρ) was overwritten by hand with a value the file would refuse.
-    pub fn beam(&self) -> crate::beam::FreeFreeBeam {
-        crate::beam::FreeFreeBeam::new(
+    pub fn beam(&self) -> crate::coupling::hydraulic::beam::FreeFreeBeam {
+        crate::coupling::hydraulic::beam::FreeFreeBeam::new(
             self.spring_length(),
             self.youngs_modulus * self.second_moment(),
             self.spring_density * self.spring_area(),

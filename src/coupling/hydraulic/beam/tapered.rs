@@ -45,7 +45,7 @@ const ORDER: usize = 16;
 /// # Examples
 ///
 /// ```
-/// use torvib::beam::{Dof, TaperedBeam};
+/// use torvib::coupling::hydraulic::beam::{Dof, TaperedBeam};
 /// let spring = TaperedBeam { length: 0.372, height_start: 0.046, height_end: 0.017,
 ///                            width: 0.1, youngs_modulus: 200e9, density: 7850.0 };
 /// let ends = Dof::end_dofs(spring.length);

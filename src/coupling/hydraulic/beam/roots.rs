@@ -44,7 +44,7 @@ const SMALLEST_SCALE: f64 = 1e-290;
 /// # Examples
 ///
 /// ```
-/// use torvib::beam::FrequencyRoot;
+/// use torvib::coupling::hydraulic::beam::FrequencyRoot;
 /// let r = FrequencyRoot::new(1).unwrap();
 /// assert!((r.kl() - 4.730040744862704).abs() < 1e-14);
 /// assert!((r.kl().cosh() * r.cos_kl() - 1.0).abs() < 1e-13);
@@ -143,7 +143,7 @@ impl FrequencyRoot {
 /// # Examples
 ///
 /// ```
-/// let kl = torvib::beam::root_kl(2).unwrap();
+/// let kl = torvib::coupling::hydraulic::beam::root_kl(2).unwrap();
 /// assert!((kl - 7.853204624095838).abs() < 1e-14);
 /// ```
 pub fn root_kl(mode: usize) -> Result<f64, BeamError> {

@@ -150,7 +150,7 @@ impl FreeFreeBeam {
     /// # Examples
     ///
     /// ```
-    /// use torvib::beam::{Dof, FreeFreeBeam};
+    /// use torvib::coupling::hydraulic::beam::{Dof, FreeFreeBeam};
     /// let beam = FreeFreeBeam::new(1.0, 1.0, 1.0).unwrap();
     /// let g = beam.flexibility(&[Dof::deflection(0.0)], &[Dof::deflection(0.0)]).unwrap();
     /// assert!((g[(0, 0)] - 1.0 / 105.0).abs() < 1e-16);

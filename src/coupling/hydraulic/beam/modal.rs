@@ -52,7 +52,7 @@ impl FreeFreeBeam {
     /// # Examples
     ///
     /// ```
-    /// use torvib::beam::{Dof, FreeFreeBeam};
+    /// use torvib::coupling::hydraulic::beam::{Dof, FreeFreeBeam};
     /// let beam = FreeFreeBeam::new(0.3, 50.0, 2.0).unwrap();
     /// let model = beam.modal_model(3, 0.01, &Dof::evenly_spaced_pairs(0.3, 5)).unwrap();
     /// assert_eq!(model.mode_matrix.nrows(), 5); // 2 rigid + 3 flexible

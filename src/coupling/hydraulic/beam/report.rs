@@ -106,7 +106,7 @@ impl BeamReport {
     /// # Examples
     ///
     /// ```
-    /// use torvib::beam::{BeamReport, RectangularBeam};
+    /// use torvib::coupling::hydraulic::beam::{BeamReport, RectangularBeam};
     /// let input = RectangularBeam { length: 0.2, height: 0.01, width: 0.05,
     ///                               youngs_modulus: 2.1e11, density: 7850.0 };
     /// let report = BeamReport::new(&input, 3).unwrap();

@@ -25,7 +25,7 @@
 //! # Examples
 //!
 //! ```
-//! use torvib::beam::{Dof, FreeFreeBeam};
+//! use torvib::coupling::hydraulic::beam::{Dof, FreeFreeBeam};
 //! // steel strip 0.2 m long, EI = 2.1e11·0.05·0.01³/12, ρA = 7850·0.05·0.01
 //! let beam = FreeFreeBeam::new(0.2, 2.1e11 * 0.05 * 1e-6 / 12.0, 7850.0 * 5e-4).unwrap();
 //! let ends = Dof::end_dofs(beam.length());
@@ -43,7 +43,7 @@
 //! report.
 //!
 //! ```
-//! use torvib::beam::{BeamReport, Dof, RectangularBeam};
+//! use torvib::coupling::hydraulic::beam::{BeamReport, Dof, RectangularBeam};
 //! let input = RectangularBeam { length: 0.372, height: 0.0263, width: 0.10,
 //!                               youngs_modulus: 200e9, density: 7850.0 };
 //! let beam = input.beam().unwrap();
@@ -91,7 +91,7 @@ pub use tapered::TaperedBeam;
 /// # Examples
 ///
 /// ```
-/// use torvib::beam::{FreeFreeBeam, Mode};
+/// use torvib::coupling::hydraulic::beam::{FreeFreeBeam, Mode};
 /// let beam = FreeFreeBeam::new(1.0, 1.0, 1.0).unwrap(); // L, EI, ρA all 1
 /// let w1 = beam.natural_frequency(Mode::Flexible(1)).unwrap();
 /// assert!((w1 - 4.730040744862704f64.powi(2)).abs() < 1e-12);

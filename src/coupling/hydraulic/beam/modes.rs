@@ -85,7 +85,7 @@ pub struct ModeValues {
 /// # Examples
 ///
 /// ```
-/// use torvib::beam::FlexibleMode;
+/// use torvib::coupling::hydraulic::beam::FlexibleMode;
 /// let m = FlexibleMode::new(100, 2.0).unwrap(); // mode 100 of a 2 m beam
 /// let end = m.values(2.0).unwrap();
 /// assert!((end.shape - (-2.0)).abs() < 1e-12); // Y_n(L) = 2(−1)^(n+1)
