@@ -188,7 +188,7 @@ impl HydraulicElement {
 
     /// Chamber pressures of modelled cell `k` from the member angles `theta` \[rad\] and the element's states, by
     /// Newton on the deviations δ = p − p̄ ([`CellModel::chamber_deviations`]); leaves the cell's q = [θ1, θ2, η]
-    /// in the workspace for [`Self::cell_forces`].
+    /// in the workspace for the cell forces.
     pub fn chamber(&mut self, theta: [f64; 2], states: &[f64], k: usize) -> ChamberState {
         let nm = self.cell.nm;
         let (ie, iz) = (self.eta(k), self.zeta(k));
