@@ -5,7 +5,9 @@
 //!   and names the file and the key.
 //! - [`ComputeError`]: a computation could not reach its tolerance or could not finish (exit status 1). The
 //!   message says what was attempted and what was reached.
+//! - [`PlotError`]: a plot could not be drawn; it reaches the user inside [`Error::Plot`] (exit status 1).
 
+use crate::solver::SolverError;
 use thiserror::Error;
 
 /// Bad input: a model file, a parameter file or a command-line value.
@@ -123,8 +125,8 @@ pub enum ComputeError {
     Stopped {
         /// What was run, e.g. "transient" or "rig at ω = 69 rad/s".
         context: String,
-        /// Why it stopped, one line.
-        reason: String,
+        /// Why it stopped.
+        reason: StopReason,
         /// Simulated time reached \[s\].
         t: f64,
         /// Step attempts (accepted + rejected).
@@ -135,6 +137,15 @@ pub enum ComputeError {
         jacobians: usize,
         /// LU factorisations (real and complex).
         lu: usize,
+    },
+    /// The implicit solver failed outright (at its setup, or a run without a budget of its own).
+    #[error("{context}: {source}")]
+    Solver {
+        /// What was being solved, e.g. "rig at ω = 69 rad/s" or "linear time domain".
+        context: String,
+        /// The solver's failure, with its values.
+        #[source]
+        source: SolverError,
     },
     /// Any other numerical failure, described.
     #[error("{context}: {detail}")]
@@ -152,22 +163,86 @@ impl ComputeError {
         ComputeError::Failed { context: context.into(), detail: detail.into() }
     }
 
+    /// The solver failed while `context` was being solved.
+    pub fn solver(context: impl Into<String>, source: SolverError) -> Self {
+        ComputeError::Solver { context: context.into(), source }
+    }
+
     /// A time-domain run stopped at time `t` \[s\] for `reason`, with the solver's counters `stats`.
     pub fn stopped(
         context: impl Into<String>,
-        reason: impl Into<String>,
+        reason: impl Into<StopReason>,
         t: f64,
         stats: &crate::solver::SolverStats,
     ) -> Self {
         ComputeError::Stopped {
             context: context.into(),
-            reason: one_line(reason.into()),
+            reason: reason.into(),
             t,
             steps: stats.n_steps,
             rejected: stats.n_rejected,
             jacobians: stats.n_jacobian,
             lu: stats.n_lu_real + stats.n_lu_complex,
         }
+    }
+}
+
+/// Why a time-domain run stopped before its end ([`ComputeError::Stopped`]).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum StopReason {
+    /// The solver gave up: a budget spent, a step too small, the Newton iteration diverged …
+    // one line, long numbers short: the reason is printed inside the one-line Stopped message
+    #[error("{}", one_line(.0.to_string()))]
+    Solver(#[source] SolverError),
+    /// A limit of the run itself (e.g. the simulated time allowed for settling), in words, one line.
+    #[error("{0}")]
+    Limit(String),
+}
+
+impl From<SolverError> for StopReason {
+    fn from(e: SolverError) -> Self {
+        StopReason::Solver(e)
+    }
+}
+
+impl From<String> for StopReason {
+    fn from(s: String) -> Self {
+        StopReason::Limit(one_line(s))
+    }
+}
+
+impl From<&str> for StopReason {
+    fn from(s: &str) -> Self {
+        StopReason::Limit(one_line(s.to_string()))
+    }
+}
+
+/// A plot that could not be drawn.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum PlotError {
+    /// The drawing backend refused (a range it cannot draw).
+    #[error("plot: {detail}")]
+    Backend {
+        /// The backend's error, as it describes itself (its type is neither `Clone` nor comparable).
+        detail: String,
+    },
+    /// The legend fits neither inside the plot nor beside it.
+    #[error("plot: no room for the legend")]
+    NoRoomForLegend,
+    /// The numbers to draw could not be computed (a plot whose data are computed only when it is asked for).
+    #[error(transparent)]
+    Data(Box<Error>),
+}
+
+impl From<ComputeError> for PlotError {
+    fn from(e: ComputeError) -> Self {
+        PlotError::Data(Box::new(e.into()))
+    }
+}
+
+impl From<Error> for PlotError {
+    fn from(e: Error) -> Self {
+        PlotError::Data(Box::new(e))
     }
 }
 
@@ -185,8 +260,26 @@ pub enum Error {
     Output {
         /// The file or folder that could not be written, or `stdout`.
         path: String,
-        /// The reason, from the I/O error, the serialiser or the plotting backend.
+        /// The reason, from the I/O error or the serialiser.
         reason: String,
+    },
+    /// A plot for an output file or folder could not be drawn (exit status 1).
+    #[error("{path}: cannot write: {source}")]
+    Plot {
+        /// The file or folder the plot was for.
+        path: String,
+        /// Why it could not be drawn.
+        #[source]
+        source: PlotError,
+    },
+    /// A plot of a page could not be drawn, told by the page's name (exit status 1).
+    #[error("{page}: {source}")]
+    Page {
+        /// The page, e.g. `report`.
+        page: String,
+        /// Why the plot could not be drawn.
+        #[source]
+        source: PlotError,
     },
 }
 

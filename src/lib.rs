@@ -18,7 +18,10 @@
 //!    [`transient::run`] the drive train from rest through the ice, [`transient::linearised`] the linear answers,
 //!    [`transient::sweep`] sweeps and shards.
 //! 6. **The solver** ([`solver`]): Radau IIA (order 5) with events, dense output and statistics.
-//! 7. **Output** ([`report`]): tables, JSON, SVG plots and the HTML report; [`app`] is the command line.
+//! 7. **The main jobs** ([`job`]): `job::report::build` runs every analysis of `torvib report` and returns one
+//!    result struct; `job::studies::run` and `job::ice` do the same for the coupling studies and an ice case.
+//! 8. **Output** ([`report`]): renders results as tables, JSON, SVG plots and HTML pages, and runs nothing;
+//!    [`app`] is the command line (it parses, calls a job or an analysis, and prints).
 //!
 //! `cargo run --release --example chain_modes` (and `campbell_table`, `coupling_rig`, `ice_case`) shows each step
 //! in under 100 lines.
@@ -32,6 +35,7 @@ pub mod beam;
 pub mod error;
 pub mod ice;
 pub mod input;
+pub mod job;
 pub mod la;
 pub mod solver;
 

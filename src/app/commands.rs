@@ -2,19 +2,20 @@
 
 use super::limits as lim;
 use super::output::Staged;
-use super::{CalibrateArgs, Cli, Command, ConditionArg, CouplingArg, IceArgs, OutputArgs, RigArgs};
+use super::{CalibrateArgs, Cli, Command, ConditionArg, CouplingArg, IceArgs, IceSweepArgs, OutputArgs, RigArgs};
 use crate::assembly::Assembly;
 use crate::coupling::hydraulic::{self, HydraulicCoupling};
 use crate::error::{Error, InputError};
+use crate::job;
 use crate::linear::{self, ModeOptions, OrderLine};
 use crate::model::{Model, rad_s_to_rpm, reference_model, rpm_to_rad_s};
 use crate::report::coupling as rc;
-use crate::report::html::{Section, page};
+use crate::report::full::band;
 use crate::report::transient as rt;
 use crate::report::{Table, linear as rl, num, plot};
 use crate::rig::{self, RigOptions};
 use crate::transient::TransientOptions;
-use serde_json::{Value, json};
+use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// What a command prints and its exit status.
@@ -49,34 +50,7 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
         Command::Forced { model, from_rpm, to_rpm, steps, out } => forced(model, from_rpm, to_rpm, steps, &out),
         Command::Report { model, out, quiet } => report(model, &out, quiet),
         Command::Ice { model, ice, out, output } => ice_command(model, &ice, out.as_deref(), &output),
-        Command::IceSweep {
-            model,
-            classes,
-            cases,
-            speed_factors,
-            start_angles_deg,
-            couplings,
-            random,
-            seed,
-            shard,
-            max_steps,
-            max_wall_time,
-            quiet,
-            output,
-        } => ice_sweep(
-            model,
-            classes,
-            cases,
-            speed_factors,
-            start_angles_deg,
-            couplings,
-            random,
-            seed,
-            shard,
-            (max_steps, max_wall_time),
-            quiet,
-            &(&output).into(),
-        ),
+        Command::IceSweep { model, sweep, output } => ice_sweep(model, &sweep, &(&output).into()),
         Command::IceMerge { files, output } => ice_merge(&files, &(&output).into()),
         Command::Catalogue { coupling, omega_rad_s, out } => catalogue(coupling, omega_rad_s, &out),
         Command::Coupling { coupling, out } => coupling_info(coupling, &(&out).into()),
@@ -174,7 +148,7 @@ fn finish_check<T: serde::Serialize>(
     }
     if let Some(path) = &out.plot {
         let draw = svg.ok_or_else(|| InputError::argument("--plot", "this command has no plot"))?;
-        let s = draw().map_err(|e| Error::Output { path: path.display().to_string(), reason: e })?;
+        let s = draw().map_err(|source| Error::Plot { path: path.display().to_string(), source })?;
         files.add(path.clone(), s);
     }
     files.commit(done.as_deref())?;
@@ -231,7 +205,7 @@ fn speed_grid(from_rpm: f64, to_rpm: f64, steps: usize) -> Result<Vec<f64>, Erro
             InputError::argument("--to-rpm", format!("must exceed --from-rpm = {from_rpm}, got {to_rpm}")).into()
         );
     }
-    Ok((0..steps).map(|i| rpm_to_rad_s(from_rpm + (to_rpm - from_rpm) * i as f64 / (steps - 1) as f64)).collect())
+    Ok(job::report::speed_grid(from_rpm, to_rpm, steps))
 }
 
 /// Remove the grid points at which a free train is singular; returns how many were removed.
@@ -251,10 +225,6 @@ fn excluded_note(excluded: usize, why: &str) -> String {
     note
 }
 
-fn default_top_rpm(model: &Model) -> f64 {
-    model.operating.as_ref().map_or(1000.0, |o| 1.3 * rad_s_to_rpm(o.max_speed.max(o.rated_speed)))
-}
-
 fn campbell_data(
     model: &Model,
     asm: &Assembly,
@@ -265,7 +235,7 @@ fn campbell_data(
     count: Option<usize>,
 ) -> Result<linear::Campbell, Error> {
     let from = finite_arg("--from-rpm", from_rpm.unwrap_or(0.0), 0.0)?;
-    let to = finite_arg("--to-rpm", to_rpm.unwrap_or_else(|| default_top_rpm(model)), 0.0)?;
+    let to = finite_arg("--to-rpm", to_rpm.unwrap_or_else(|| job::report::default_top_rpm(model)), 0.0)?;
     let speeds = speed_grid(from, to, steps)?;
     let lines = match orders {
         Some(list) => {
@@ -279,16 +249,8 @@ fn campbell_data(
         }
         None => linear::default_order_lines(asm),
     };
-    let count = count_arg(count)?.unwrap_or_else(|| linear::modes::default_count(asm)).min(asm.n());
-    let flexible = count.saturating_sub(if count >= asm.n() { asm.rigid_modes } else { 0 }).max(1);
-    Ok(linear::campbell(asm, &speeds, flexible, &lines)?)
-}
-
-fn band(model: &Model) -> (Option<[f64; 2]>, Option<[f64; 2]>) {
-    model.operating.as_ref().map_or((None, None), |o| {
-        let (a, b) = (rad_s_to_rpm(o.min_speed), rad_s_to_rpm(o.max_speed));
-        (Some([0.8 * a, 1.2 * b]), Some([a, b]))
-    })
+    let count = count_arg(count)?.unwrap_or_else(|| linear::modes::default_count(asm));
+    Ok(linear::campbell(asm, &speeds, job::report::campbell_mode_count(asm, count), &lines)?)
 }
 
 fn campbell(
@@ -332,7 +294,8 @@ fn margin(path: Option<PathBuf>, out: &OutputArgs) -> Result<Outcome, Error> {
             label: format!("blade {}", m.blade_order),
         };
         let count = linear::modes::default_count(&asm).min(8);
-        let c = linear::campbell(&asm, &speeds, count, &[line]).map_err(|e| e.to_string())?;
+        // computed only when the plot is asked for; a failure is the plot's
+        let c = linear::campbell(&asm, &speeds, count, &[line])?;
         let (b, op) = band(&model);
         plot::campbell_svg(&c, b, op, &format!("Blade-order margin — {}", model.name))
     };
@@ -592,34 +555,13 @@ fn rig_setup(path: &Option<PathBuf>, a: &RigArgs) -> Result<(HydraulicCoupling, 
     Ok((c, RigOptions { amplitude_fraction: amp, rtol, steady_tolerance: steady, ..RigOptions::default() }))
 }
 
-/// Run a rig sweep with a progress bar on stderr (hidden with `quiet`; indicatif hides it too when stderr is not a
-/// terminal).
-fn rig_sweep(c: &HydraulicCoupling, w: &[f64], o: &RigOptions, quiet: bool) -> Result<Vec<rig::RigPoint>, Error> {
-    use indicatif::{ProgressBar, ProgressStyle};
-    use rayon::prelude::*;
-    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(w.len() as u64) };
-    if let Ok(style) = ProgressStyle::with_template("rig {bar:30} {pos}/{len} frequencies ({elapsed})") {
-        bar.set_style(style);
-    }
-    let pts = w
-        .par_iter()
-        .map(|&x| {
-            let r = rig::run_point(c, x, o);
-            bar.inc(1);
-            r
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    bar.finish_and_clear();
-    Ok(pts)
-}
-
 fn rig_command(path: Option<PathBuf>, a: &RigArgs, out: &OutputArgs) -> Result<Outcome, Error> {
     let (c, o) = rig_setup(&path, a)?;
     if let Some(amps) = &a.amplitudes {
         return rig_amplitudes(&c, amps, a, &o, out);
     }
     let w = omegas(&c, &a.omega_rad_s, 12, lim::MAX_RIG_FREQUENCIES)?;
-    let pts = rig_sweep(&c, &w, &o, a.quiet)?;
+    let pts = job::rig_sweep(&c, &w, &o, a.quiet)?;
     let t = rc::rig_table(&pts);
     let text = format!(
         "{} ({} cells, h = {} mm, C_d·A = {} m², air fraction {}): springs alone {} N·m/rad, with trapped oil {} N·m/rad\n\n{}",
@@ -689,15 +631,9 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
     let c = load_coupling(&path)?;
     let mut opts = CalibrationOptions::new(&c);
     let mut params = Vec::new();
-    for name in &a.parameters {
-        let p = Parameter::from_name(name).ok_or_else(|| {
-            InputError::argument(
-                "--parameters",
-                format!("unknown parameter `{name}`: give height, area, air, length or pressure"),
-            )
-        })?;
+    for &p in &a.parameters {
         if params.contains(&p) {
-            return Err(InputError::argument("--parameters", format!("`{name}` is given twice")).into());
+            return Err(InputError::argument("--parameters", format!("`{}` is given twice", p.name())).into());
         }
         params.push(p);
     }
@@ -781,7 +717,7 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
         };
         let command: Vec<String> = std::env::args().skip(1).collect();
         let text = rig::calibrated_file::calibrated_file(&original, &cal, &format!("torvib {}", command.join(" ")))
-            .map_err(|e| Error::Output { path: file.display().to_string(), reason: e })?;
+            .map_err(|e| Error::Output { path: file.display().to_string(), reason: e.to_string() })?;
         files.add(file.clone(), text);
     }
     let text = rc::calibration_text(&cal);
@@ -794,89 +730,17 @@ fn calibrate(path: Option<PathBuf>, a: &CalibrateArgs, out: &OutputArgs) -> Resu
 
 fn studies(path: Option<PathBuf>, dir: &Path, quick: bool, quiet: bool) -> Result<Outcome, Error> {
     let c = load_coupling(&path)?;
-    let o = RigOptions::default();
-    let w = rig::studies::catalogue_frequencies(&c, if quick { 6 } else { 16 });
-    let svg = |r: crate::report::plot::PlotResult| {
-        r.map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })
-    };
-    let mut sections = Vec::new();
-    let mut csv: Vec<(String, Table)> = Vec::new();
-    // parameters
-    sections.push(Section {
-        title: "Parameters and derived values".into(),
-        text: vec![],
-        svgs: vec![],
-        tables: vec![rc::parameters_table(&c).render()],
-    });
-    // frequency sweep against the catalogue (figs 4.8, 4.9)
-    let pts = rig_sweep(&c, &w, &o, quiet)?;
-    let (k, d) =
-        rc::rig_plots(&pts, &c.name).map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?;
-    let t = rc::rig_table(&pts);
-    sections.push(Section {
-        title: "Dynamic stiffness and damping against frequency (figs 4.8, 4.9)".into(),
-        text: vec!["Rig at 10 % of T_KN, outer member clamped; catalogue and linearised model for comparison.".into()],
-        svgs: vec![k, d],
-        tables: vec![t.render()],
-    });
-    csv.push(("sweep".into(), t));
-    // loops and chamber states at four frequencies (figs 4.6, 4.7, 4.11–4.14)
-    let w0 = c.catalogue.characteristic_frequency;
-    let loop_w = [0.1 * w0, 0.3 * w0, w0, 2.0 * w0];
-    let loops = rig_sweep(&c, &loop_w, &o, quiet)?;
-    let mut svgs = vec![svg(rc::loops_plot(&loops, &c.name))?];
-    svgs.extend(
-        rc::chamber_plots(&loops, &c.name).map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?,
-    );
-    sections.push(Section {
-        title: "Hysteresis loops and chamber states over a cycle (figs 4.6, 4.7, 4.11–4.14)".into(),
-        text: vec![],
-        svgs,
-        tables: vec![],
-    });
-    // static stiffness studies (figs 4.2–4.4)
-    let mut svgs = Vec::new();
-    let mut tables = Vec::new();
-    for s in rig::studies::static_studies(&c) {
-        let (t, g) = rc::static_study_outputs(&s, &c.name)
-            .map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?;
-        svgs.push(g);
-        tables.push(t.render());
-        // "spring height h [m]" → "static_h"
-        let symbol = s.parameter.split_whitespace().rev().nth(1).unwrap_or("x").to_string();
-        csv.push((format!("static_{symbol}"), t));
-    }
-    sections.push(Section {
-        title: "Static stiffness against h, r1, r2 (figs 4.2–4.4): both limits".into(),
-        text: vec![],
-        svgs,
-        tables,
-    });
-    // C_d, bulk modulus, air
-    for study in [
-        rig::studies::discharge_study(&c, &w, &o)?,
-        rig::studies::bulk_modulus_study(&c, &w, &o)?,
-        rig::studies::air_study(&c, &w, &o)?,
-    ] {
-        let (t, g) = rc::sweep_study_outputs(&study, &c.name)
-            .map_err(|e| Error::Output { path: dir.display().to_string(), reason: e })?;
-        sections.push(Section {
-            title: format!("Sweep against {}", study.parameter),
-            text: vec![],
-            svgs: g,
-            tables: vec![t.render()],
-        });
-        csv.push((format!("study_{}", study.parameter.split(' ').next().unwrap_or("x").replace(['(', ')'], "")), t));
-    }
-    let html = page(&format!("torvib coupling studies — {}", c.name), &format!("Parameters: {}", c.source), &sections);
+    let results = job::studies::run(&c, quick, quiet)?;
+    let studies = crate::report::studies::render(&c, &results)
+        .map_err(|source| Error::Plot { path: dir.display().to_string(), source })?;
     let mut files = Staged::default();
-    files.add(dir.join("index.html"), html);
-    for (name, t) in &csv {
+    files.add(dir.join("index.html"), studies.html);
+    for (name, t) in &studies.tables {
         files.add(dir.join(format!("{name}.csv")), t.to_csv());
     }
     files.commit(None)?;
     Ok(Outcome {
-        stdout: format!("Studies written to {} (index.html and {} CSV tables)\n", dir.display(), csv.len()),
+        stdout: format!("Studies written to {} (index.html and {} CSV tables)\n", dir.display(), studies.tables.len()),
         exit: 0,
         done: None,
     })
@@ -981,17 +845,7 @@ fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &Out
     let mut model = load(&path)?;
     let mut opts = ice_setup(&mut model, a)?;
     opts.progress = Some(run_progress(a.quiet));
-    let r = crate::transient::run(&model, &opts);
-    if let Some(bar) = opts.progress.take() {
-        bar.finish_and_clear();
-    }
-    let r = r?;
-    let cmp = if a.no_linear {
-        None
-    } else {
-        let lin = crate::transient::linearised::linearise(&model, &opts, &r)?;
-        Some(crate::transient::linearised::compare(&lin, &r, opts.after_ice, opts.output_step)?)
-    };
+    let job::ice::IceAnalysis { run: r, comparison: cmp } = job::ice::analyse(&model, &mut opts, !a.no_linear)?;
     let load = opts.ice.or(model.ice).expect("checked in ice_setup");
     let simplified = rt::simplified_estimate(&model, &load, Some(&r));
     let peaks = rt::peak_table(&r);
@@ -1017,9 +871,10 @@ fn ice_command(path: Option<PathBuf>, a: &IceArgs, dir: Option<&Path>, out: &Out
     let doc = rt::ice_json(&model, &r, &load, cmp.as_ref(), simplified.as_ref());
     let mut files = Staged::default();
     if let Some(d) = dir {
-        for (name, content) in rt::outputs(&model, &r, cmp.as_ref(), &opts)
-            .map_err(|e| Error::Output { path: d.display().to_string(), reason: e })?
-        {
+        // the figures' runs are told as the folder's, as their plots are
+        let in_dir = |source: crate::report::plot::PlotError| Error::Plot { path: d.display().to_string(), source };
+        let figures = job::ice::figure_runs(&model, &r, &opts).map_err(|e| in_dir(e.into()))?;
+        for (name, content) in rt::outputs(&model, &r, cmp.as_ref(), &figures).map_err(in_dir)? {
             files.add(d.join(name), content);
         }
         text += &format!("\nTime series, plots and index.html written to {}\n", d.display());
@@ -1055,21 +910,7 @@ fn run_progress(quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
-#[allow(clippy::too_many_arguments)]
-fn ice_sweep(
-    path: Option<PathBuf>,
-    classes: Option<Vec<String>>,
-    cases: Option<Vec<u32>>,
-    speed_factors: Option<Vec<f64>>,
-    start_angles_deg: Option<Vec<f64>>,
-    couplings: Option<Vec<CouplingArg>>,
-    random: usize,
-    seed: u64,
-    shard: Option<String>,
-    (max_steps, max_wall_time): (usize, f64),
-    quiet: bool,
-    out: &OutputArgs,
-) -> Result<Outcome, Error> {
+fn ice_sweep(path: Option<PathBuf>, a: &IceSweepArgs, out: &OutputArgs) -> Result<Outcome, Error> {
     use crate::transient::CouplingChoice;
     use crate::transient::sweep::{SweepSpec, run_sweep_with};
     let model = load(&path)?;
@@ -1077,6 +918,8 @@ fn ice_sweep(
         .ice_params
         .clone()
         .ok_or_else(|| InputError::key(&model.source, "ice", "missing: a sweep needs an [ice] section"))?;
+    let IceSweepArgs { classes, cases, speed_factors, start_angles_deg, couplings, random, seed, shard, .. } =
+        a.clone();
     for (option, len) in [
         ("--classes", classes.as_ref().map(Vec::len)),
         ("--cases", cases.as_ref().map(Vec::len)),
@@ -1157,10 +1000,10 @@ fn ice_sweep(
         .into());
     }
     let spec = SweepSpec { classes, cases, speed_factors, start_angles_deg, couplings, random, seed };
-    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+    let bar = if a.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
     let base = TransientOptions {
-        max_steps: lim::count("--max-steps", max_steps, lim::MAX_STEP_BUDGET, "steps")?,
-        max_wall_time: wall_time_arg(max_wall_time)?,
+        max_steps: lim::count("--max-steps", a.max_steps, lim::MAX_STEP_BUDGET, "steps")?,
+        max_wall_time: wall_time_arg(a.max_wall_time)?,
         ..TransientOptions::default()
     };
     let result = run_sweep_with(&model, &spec, shard, &base, bar)?;
@@ -1197,7 +1040,7 @@ fn ice_merge(files: &[PathBuf], out: &OutputArgs) -> Result<Outcome, Error> {
         )
         .into());
     }
-    let merged = merge(&parts).map_err(|e| InputError::argument("FILES", e))?;
+    let merged = merge(&parts).map_err(|e| InputError::argument("FILES", e.to_string()))?;
     let t = rt::sweep_table(&merged);
     finish(out, t.render(), &merged, Some(&t), None, 0)
 }
@@ -1208,176 +1051,26 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
     if let Ok(style) = indicatif::ProgressStyle::with_template("report {bar:30} {pos}/{len} {msg} ({elapsed})") {
         bar.set_style(style);
     }
-    bar.set_message("linear analyses");
-    let asm = Assembly::new(&model);
-    let speed = model.operating.as_ref().map_or(0.0, |o| o.rated_speed);
-    let m = linear::modes(&asm, &ModeOptions { speed, ..ModeOptions::default() })?;
-    let c = campbell_data(&model, &asm, None, None, 201, None, None)?;
-    let margin = if model.operating.as_ref().is_some_and(|o| o.blades.is_some()) {
-        Some(linear::margin_check(&asm, 0.2)?)
-    } else {
-        None
+    // a stage ends where the next begins: four steps, the last the rendering
+    let progress = |stage: job::report::Stage| {
+        if stage != job::report::Stage::Linear {
+            bar.inc(1);
+        }
+        bar.set_message(stage.label());
     };
-    let forced = if model.excitations.is_empty() {
-        None
-    } else {
-        let (lo, hi) = model.operating.as_ref().map_or((0.0, 100.0), |o| (0.8 * o.min_speed, 1.2 * o.max_speed));
-        let speeds: Vec<f64> = (0..201).map(|i| lo + (hi - lo) * i as f64 / 200.0).collect();
-        Some(linear::forced_response(&asm, &speeds)?)
-    };
-
-    let names: Vec<String> = model.nodes.iter().map(|n| n.name.clone()).collect();
-    let (u, d) = rl::modes_tables(&asm, &m);
-    let (ct, cx) = rl::campbell_tables(&c);
-    let (b, op) = band(&model);
-    let svg = |r: plot::PlotResult| r.map_err(|e| Error::Output { path: dir.display().to_string(), reason: e });
-    let mut sections = vec![Section {
-        title: "The model".into(),
-        text: vec![format!(
-            "{}: {} inertias, {} elastic elements, {} gears. Discs: inertias (engine orange, propeller blue); springs: \
-             shafts (blue) and couplings (red) with their stiffnesses.",
-            model.name,
-            model.nodes.len(),
-            model.elements.len(),
-            model.gears.len()
-        )],
-        svgs: vec![crate::report::schematic::schematic_svg(&model)],
-        tables: vec![],
-    }];
-    sections.push(Section {
-        title: "Natural frequencies and mode shapes".into(),
-        text: vec![format!(
-            "At {} rpm. Catalogue couplings are evaluated at each mode's own frequency; every eigenpair meets the residual tolerance {:.0e}.",
-            num(rad_s_to_rpm(speed), 5),
-            m.residual_tolerance
-        )],
-        svgs: vec![svg(plot::mode_shapes_svg(&m, &names, 6, "Undamped mode shapes"))?],
-        tables: vec![u.render(), d.render()],
-    });
-    sections.push(Section {
-        title: "Campbell diagram".into(),
-        text: vec!["Damped natural frequencies against speed with the engine and blade order lines; crossings by root finding.".into()],
-        svgs: vec![svg(plot::campbell_svg(&c, b, op, "Campbell diagram"))?],
-        tables: vec![cx.render(), ct.render()],
-    });
-    if let Some(mg) = &margin {
-        sections.push(Section {
-            title: "Ice-class resonance margin".into(),
-            text: vec![],
-            svgs: vec![],
-            tables: vec![rl::margin_text(mg)],
-        });
-    }
-    if let Some(fr) = &forced {
-        sections.push(Section {
-            title: "Forced response to engine-order excitation".into(),
-            text: vec![],
-            svgs: vec![svg(plot::forced_svg(fr, "Vibratory torque"))?],
-            tables: vec![rl::forced_table(fr).render()],
-        });
-    }
-    bar.inc(1);
-    // the ice cases first: the coupling section's amplitude table includes the ice's own amplitude
-    bar.set_message("ice cases 1–4 and the coupling rig");
-    let (ice, rig_runs) =
-        rayon::join(|| crate::report::full::ice_cases(&model), || crate::report::full::coupling_runs(&model));
-    let (ice, rig_runs) = (ice?, rig_runs?);
-    bar.inc(1);
-    bar.set_message("coupling at the ice's amplitude");
-    let ice_amplitude = ice.as_deref().and_then(|cases| crate::report::full::ice_coupling_amplitude(&model, cases));
-    let coupling = crate::report::full::coupling_section(&model, rig_runs, ice_amplitude)?;
-    let mut coupling_doc = Value::Null;
-    if let Some((s, d)) = coupling {
-        sections.push(s);
-        coupling_doc = d;
-    }
+    let results = job::report::build(&model, &progress)?;
     bar.inc(1);
     bar.set_message("plots");
-    let mut ice_doc = Value::Null;
-    let mut stats_tables = vec![];
-    if let Some(cases) = &ice {
-        let (s, d, stats) = crate::report::full::ice_sections(&model, cases)?;
-        sections.extend(s);
-        ice_doc = d;
-        stats_tables.push(stats.render());
-    }
-    // a section the model cannot have is named with the reason, never silently left out
-    let mut not_analysed = Vec::new();
-    if margin.is_none() {
-        not_analysed.push("Ice-class resonance margin: needs `operating.blades` (the number of propeller blades).");
-    }
-    if forced.is_none() {
-        not_analysed.push("Forced response: the model has no `[[excitation]]` entries.");
-    }
-    if coupling_doc.is_null() {
-        not_analysed.push(
-            "Coupling dynamic stiffness and damping: no `[[coupling]]` of kind `catalogue` with a `physical_model`.",
-        );
-    }
-    if model.ice_params.is_none() {
-        not_analysed.push("Ice cases 1–4 (time domain): the model has no `[ice]` section.");
-    } else if model.engine.is_none() {
-        not_analysed
-            .push("Ice cases 1–4 (time domain): the model has `[ice]` but no `[engine]` to run it up to speed.");
-    }
-    if !not_analysed.is_empty() {
-        sections.push(Section {
-            title: "Not analysed".into(),
-            text: not_analysed.iter().map(|s| s.to_string()).collect(),
-            svgs: vec![],
-            tables: vec![],
-        });
-    }
-    let time_domain = if ice.is_some() {
-        format!(
-            "; the time-domain runs use the built-in Radau IIA (order 5) at rtol {:.0e}",
-            TransientOptions::default().rtol
-        )
-    } else {
-        String::new()
-    };
-    sections.push(Section {
-        title: "Solver statistics".into(),
-        text: vec![format!(
-            "Every eigenpair above meets the residual tolerance {:.0e}{time_domain}.",
-            m.residual_tolerance
-        )],
-        svgs: vec![],
-        tables: stats_tables,
-    });
+    let pages = crate::report::full::render(&results, &dir.display().to_string())?;
     bar.inc(1);
     bar.finish_and_clear();
-    let html = page(&format!("torvib report — {}", model.name), &format!("Model: {}", model.source), &sections);
-    let doc = json!({
-        "model": model.name,
-        "source": model.source,
-        "modes": serde_json::to_value(rl::modes_json(&asm, &m)).unwrap_or(Value::Null),
-        "campbell": rl::campbell_json(&asm, &c),
-        "margin": margin.as_ref().map(rl::margin_json),
-        "forced": forced.as_ref().map(rl::forced_json),
-        "coupling": coupling_doc,
-        "ice": ice_doc,
-        "not_analysed": not_analysed,
-    });
-    no_non_finite(&doc)?;
+    no_non_finite(&pages.doc)?;
     let mut files = Staged::default();
-    files.add(dir.join("index.html"), html);
-    let json = serde_json::to_string_pretty(&doc)
+    files.add(dir.join("index.html"), pages.html);
+    let json = serde_json::to_string_pretty(&pages.doc)
         .map_err(|e| Error::Output { path: dir.join("report.json").display().to_string(), reason: e.to_string() })?;
     files.add(dir.join("report.json"), json + "\n");
     files.commit(None)?;
-
-    let mut text = header(&model);
-    text += &u.render();
-    text += "\n";
-    text += &cx.render();
-    text += "\n";
-    if let Some(mg) = &margin {
-        text += &rl::margin_text(mg);
-    }
-    for n in &not_analysed {
-        text += &format!("Not analysed: {n}\n");
-    }
-    text += &format!("\nReport written to {} (index.html, report.json)\n", dir.display());
+    let text = pages.text + &format!("\nReport written to {} (index.html, report.json)\n", dir.display());
     Ok(Outcome { stdout: text, exit: 0, done: None })
 }

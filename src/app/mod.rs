@@ -8,6 +8,7 @@ mod commands;
 pub mod limits;
 mod output;
 
+use crate::rig::calibrate::Parameter;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -30,6 +31,30 @@ pub enum ConditionArg {
 }
 
 pub use commands::run;
+
+/// The parser of `--parameters`: each comma-separated name is one of [`Parameter::name`]'s. An unknown name is a
+/// usage error (exit status 2) told in one line, as the other argument errors are; clap's own invalid-value error
+/// would add the list of possible values and a hint on lines of their own.
+#[derive(Debug, Clone, Copy)]
+pub struct ParameterParser;
+
+impl clap::builder::TypedValueParser for ParameterParser {
+    type Value = Parameter;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        _arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<Parameter, clap::Error> {
+        let name = value.to_string_lossy();
+        Parameter::from_name(&name).ok_or_else(|| {
+            let message =
+                format!("argument `--parameters`: unknown parameter `{name}`: give {}\n", Parameter::NAMES_IN_WORDS);
+            clap::Error::raw(clap::error::ErrorKind::InvalidValue, message).with_cmd(cmd)
+        })
+    }
+}
 
 /// Torsional vibration analysis of marine propulsion drive trains.
 #[derive(Debug, Parser)]
@@ -125,8 +150,8 @@ pub struct RigArgs {
 pub struct CalibrateArgs {
     /// Parameters to fit, comma separated: height (h [m]), area (C_d·A [m²]), air (α [-]), length (ℓ [m]),
     /// pressure (p̄ [Pa]).
-    #[arg(long, value_delimiter = ',', default_value = "height,area,air,length")]
-    pub parameters: Vec<String>,
+    #[arg(long, value_delimiter = ',', default_value = "height,area,air,length", value_parser = ParameterParser)]
+    pub parameters: Vec<Parameter>,
     /// Bounds of a parameter, NAME=LOWER:UPPER in its SI unit (repeatable), e.g. air=0:0.02.
     #[arg(long = "bound", value_name = "NAME=LO:HI")]
     pub bounds: Vec<String>,
@@ -210,6 +235,44 @@ pub struct IceArgs {
     #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_STEPS)]
     pub max_steps: usize,
     /// Wall-clock budget of the run [s]; once spent, exit 1 with the solver statistics.
+    #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_WALL_TIME)]
+    pub max_wall_time: f64,
+    /// No progress on stderr (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Options of the ice sweep.
+#[derive(Debug, Clone, Args)]
+pub struct IceSweepArgs {
+    /// Ice classes, comma separated (default: the model's).
+    #[arg(long, value_delimiter = ',')]
+    pub classes: Option<Vec<String>>,
+    /// Excitation cases, comma separated (default: the model's).
+    #[arg(long, value_delimiter = ',')]
+    pub cases: Option<Vec<u32>>,
+    /// Speed set-point factors, comma separated (default 1).
+    #[arg(long, value_delimiter = ',')]
+    pub speed_factors: Option<Vec<f64>>,
+    /// Start angles: the first contact's propeller phase after settling [deg], comma separated (default 0).
+    #[arg(long, value_delimiter = ',')]
+    pub start_angles_deg: Option<Vec<f64>>,
+    /// Couplings: hydraulic, linear (comma separated; default hydraulic).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub couplings: Option<Vec<CouplingArg>>,
+    /// Additional random cases.
+    #[arg(long, default_value_t = 0)]
+    pub random: usize,
+    /// Seed of the random cases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run only shard I of N (cases with index ≡ I mod N), e.g. `--shard 3/16`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Step budget of each case's run (solver step attempts); once spent, exit 1 with the solver statistics.
+    #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_STEPS)]
+    pub max_steps: usize,
+    /// Wall-clock budget of each case's run [s]; once spent, exit 1 with the solver statistics.
     #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_WALL_TIME)]
     pub max_wall_time: f64,
     /// No progress on stderr (it is also hidden when stderr is not a terminal).
@@ -441,39 +504,9 @@ pub enum Command {
     IceSweep {
         /// Model file (TOML); the bundled reference drive train when omitted.
         model: Option<PathBuf>,
-        /// Ice classes, comma separated (default: the model's).
-        #[arg(long, value_delimiter = ',')]
-        classes: Option<Vec<String>>,
-        /// Excitation cases, comma separated (default: the model's).
-        #[arg(long, value_delimiter = ',')]
-        cases: Option<Vec<u32>>,
-        /// Speed set-point factors, comma separated (default 1).
-        #[arg(long, value_delimiter = ',')]
-        speed_factors: Option<Vec<f64>>,
-        /// Start angles: the first contact's propeller phase after settling [deg], comma separated (default 0).
-        #[arg(long, value_delimiter = ',')]
-        start_angles_deg: Option<Vec<f64>>,
-        /// Couplings: hydraulic, linear (comma separated; default hydraulic).
-        #[arg(long, value_enum, value_delimiter = ',')]
-        couplings: Option<Vec<CouplingArg>>,
-        /// Additional random cases.
-        #[arg(long, default_value_t = 0)]
-        random: usize,
-        /// Seed of the random cases.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Run only shard I of N (cases with index ≡ I mod N), e.g. `--shard 3/16`.
-        #[arg(long)]
-        shard: Option<String>,
-        /// Step budget of each case's run (solver step attempts); once spent, exit 1 with the solver statistics.
-        #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_STEPS)]
-        max_steps: usize,
-        /// Wall-clock budget of each case's run [s]; once spent, exit 1 with the solver statistics.
-        #[arg(long, default_value_t = crate::transient::DEFAULT_MAX_WALL_TIME)]
-        max_wall_time: f64,
-        /// No progress on stderr (it is also hidden when stderr is not a terminal).
-        #[arg(long)]
-        quiet: bool,
+        /// Options of the sweep: classes, cases, speeds, start angles, couplings, random cases, shard, budgets.
+        #[command(flatten)]
+        sweep: IceSweepArgs,
         /// Output options: `--json`, `--csv FILE`.
         #[command(flatten)]
         output: TableArgs,

@@ -1,7 +1,7 @@
 //! Tables, JSON and plots of the coupling model: parameters and derived values, the catalogue, rig sweeps,
 //! hysteresis loops, chamber states, studies and the calibration.
 
-use super::plot::{PlotResult, Series, Style, line_chart};
+use super::plot::{PlotError, PlotResult, Series, Style, line_chart};
 use super::table::{Table, num};
 use crate::coupling::hydraulic::{HydraulicCoupling, statics};
 use crate::rig::RigPoint;
@@ -169,7 +169,7 @@ pub fn amplitude_json(points: &[RigPoint], nominal_torque: f64) -> Value {
 
 /// Plots of K and κ against the amplitude [% T_KN] (log axis), one line per frequency, with the linearised
 /// model's value at each frequency as a dashed level.
-pub fn amplitude_plots(points: &[RigPoint], nominal_torque: f64, title: &str) -> Result<(String, String), String> {
+pub fn amplitude_plots(points: &[RigPoint], nominal_torque: f64, title: &str) -> Result<(String, String), PlotError> {
     use super::plot::{Series, Style, line_chart};
     let mut omegas: Vec<f64> = points.iter().map(|p| p.omega).collect();
     omegas.dedup();
@@ -249,7 +249,7 @@ pub fn rig_json(c: &HydraulicCoupling, points: &[RigPoint], steady_tolerance: f6
 }
 
 /// Dynamic stiffness and damping factor against frequency, model vs catalogue vs linearised (figs 4.8, 4.9).
-pub fn rig_plots(points: &[RigPoint], title: &str) -> Result<(String, String), String> {
+pub fn rig_plots(points: &[RigPoint], title: &str) -> Result<(String, String), PlotError> {
     let w: Vec<f64> = points.iter().map(|p| p.omega).collect();
     let k = line_chart(
         &format!("Dynamic stiffness — {title}"),
@@ -317,7 +317,7 @@ pub fn loops_plot(points: &[RigPoint], title: &str) -> PlotResult {
 }
 
 /// Slit flow, pressure difference and chamber volumes over one cycle (figs 4.11–4.14).
-pub fn chamber_plots(points: &[RigPoint], title: &str) -> Result<Vec<String>, String> {
+pub fn chamber_plots(points: &[RigPoint], title: &str) -> Result<Vec<String>, PlotError> {
     let phase = |p: &RigPoint| -> Vec<f64> {
         p.samples.iter().map(|s| s.t * p.omega / (2.0 * std::f64::consts::PI) * 360.0).collect()
     };
@@ -344,7 +344,7 @@ pub fn chamber_plots(points: &[RigPoint], title: &str) -> Result<Vec<String>, St
 }
 
 /// Static-stiffness study table and plot.
-pub fn static_study_outputs(s: &StaticStudy, title: &str) -> Result<(Table, String), String> {
+pub fn static_study_outputs(s: &StaticStudy, title: &str) -> Result<(Table, String), PlotError> {
     let mut t = Table::new(
         format!("Static stiffness against {}", s.parameter),
         &[&s.parameter, "free oil [N·m/rad]", "trapped oil [N·m/rad]"],
@@ -389,7 +389,7 @@ fn parameter_value(parameter: &str, v: f64) -> String {
 }
 
 /// Sweep-study table (K, κ per value and frequency) and plots.
-pub fn sweep_study_outputs(s: &SweepStudy, title: &str) -> Result<(Table, Vec<String>), String> {
+pub fn sweep_study_outputs(s: &SweepStudy, title: &str) -> Result<(Table, Vec<String>), PlotError> {
     let mut t = Table::new(
         format!("Rig sweep against {}", s.parameter),
         &[&s.parameter, "ω [rad/s]", "K [N·m/rad]", "κ [-]", "W [J]", "U [J]"],

@@ -1,76 +1,198 @@
-//! The sections of `torvib report` beyond the linear core: the coupling (catalogue, linearised model, rig,
-//! hysteresis loops), the ice cases 1–4 of the model's class, and the solver statistics.
+//! The pages of `torvib report`, rendered from the main job's results ([`crate::job::report`]): the linear core
+//! (model, modes, Campbell diagram, margin, forced response), the coupling (catalogue, linearised model, rig,
+//! hysteresis loops, amplitude table), the ice cases 1–4 of the model's class, and the solver statistics.
 
 use super::coupling as rc;
-use super::html::Section;
+use super::html::{Section, page};
+use super::linear as rl;
+use super::plot::{self, PlotError};
 use super::transient as rt;
 use super::{Table, num};
-use crate::error::{ComputeError, Error};
-use crate::model::Model;
+use crate::error::Error;
+use crate::job::report::{CouplingResults, IceCaseResult, ReportResults};
+use crate::model::{Model, rad_s_to_rpm};
 use crate::rig::{self, RigOptions};
-use crate::transient::linearised::{LinearComparison, run_comparison};
-use crate::transient::{COUPLING_REF_DAMPING_FREQUENCY, CouplingChoice, TransientOptions, TransientResult};
-use rayon::prelude::*;
+use crate::transient::{COUPLING_REF_DAMPING_FREQUENCY, TransientOptions, TransientResult};
 use serde_json::{Value, json};
 
-fn out_err(e: String) -> Error {
-    ComputeError::failed("report", e).into()
+/// A plot of the coupling or the ice sections that could not be drawn: told as the report's.
+fn out_err(source: PlotError) -> Error {
+    Error::Page { page: "report".into(), source }
 }
 
-/// The coupling's rig runs that do not depend on the ice: the frequency sweep and the amplitude table at the
-/// default amplitudes (run beside the ice cases).
-pub struct CouplingRuns {
-    /// The rig at 10 frequencies from 0.05·ω0 to 2·ω0 at 10 % T_KN.
-    pub sweep: Vec<rig::RigPoint>,
-    /// The rig at 0.1, 0.5, 1.0·ω0 and the default amplitudes.
-    pub amplitudes: Vec<rig::RigPoint>,
+/// The report, rendered: the HTML page, the JSON document and the text for stdout.
+pub struct ReportPages {
+    /// `index.html`: every section with inline SVG plots.
+    pub html: String,
+    /// `report.json`: the numbers of every section.
+    pub doc: Value,
+    /// The summary for stdout: modes, crossings, the margin and what was not analysed.
+    pub text: String,
 }
 
-/// The coupling's rig runs; `None` without a physical coupling.
-pub fn coupling_runs(model: &Model) -> Result<Option<CouplingRuns>, Error> {
-    let Some((_, c)) = model.physical_couplings.first() else { return Ok(None) };
-    let opts = RigOptions::default();
-    let omegas = rig::studies::catalogue_frequencies(c, 10);
-    let (sweep, amplitudes) = rayon::join(
-        || rig::sweep(c, &omegas, &opts),
-        || {
-            let w = rig::amplitude::default_frequencies(c);
-            rig::amplitude::amplitude_sweep(c, &w, &rig::amplitude::DEFAULT_AMPLITUDES, &opts)
-        },
-    );
-    Ok(Some(CouplingRuns { sweep: sweep?, amplitudes: amplitudes? }))
+/// Render the main job's results `r`; a plot of the linear core that cannot be drawn is told as one for
+/// `plot_path` (the output folder).
+pub fn render(r: &ReportResults, plot_path: &str) -> Result<ReportPages, Error> {
+    let model = &r.assembly.model;
+    let asm = &r.assembly;
+    let (m, c) = (&r.modes, &r.campbell);
+    let names: Vec<String> = model.nodes.iter().map(|n| n.name.clone()).collect();
+    let (u, d) = rl::modes_tables(asm, m);
+    let (ct, cx) = rl::campbell_tables(c);
+    let (b, op) = band(model);
+    let svg = |p: plot::PlotResult| p.map_err(|source| Error::Plot { path: plot_path.to_string(), source });
+    let mut sections = vec![Section {
+        title: "The model".into(),
+        text: vec![format!(
+            "{}: {} inertias, {} elastic elements, {} gears. Discs: inertias (engine orange, propeller blue); springs: \
+             shafts (blue) and couplings (red) with their stiffnesses.",
+            model.name,
+            model.nodes.len(),
+            model.elements.len(),
+            model.gears.len()
+        )],
+        svgs: vec![super::schematic::schematic_svg(model)],
+        tables: vec![],
+    }];
+    sections.push(Section {
+        title: "Natural frequencies and mode shapes".into(),
+        text: vec![format!(
+            "At {} rpm. Catalogue couplings are evaluated at each mode's own frequency; every eigenpair meets the residual tolerance {:.0e}.",
+            num(rad_s_to_rpm(r.speed), 5),
+            m.residual_tolerance
+        )],
+        svgs: vec![svg(plot::mode_shapes_svg(m, &names, 6, "Undamped mode shapes"))?],
+        tables: vec![u.render(), d.render()],
+    });
+    sections.push(Section {
+        title: "Campbell diagram".into(),
+        text: vec!["Damped natural frequencies against speed with the engine and blade order lines; crossings by root finding.".into()],
+        svgs: vec![svg(plot::campbell_svg(c, b, op, "Campbell diagram"))?],
+        tables: vec![cx.render(), ct.render()],
+    });
+    if let Some(mg) = &r.margin {
+        sections.push(Section {
+            title: "Ice-class resonance margin".into(),
+            text: vec![],
+            svgs: vec![],
+            tables: vec![rl::margin_text(mg)],
+        });
+    }
+    if let Some(fr) = &r.forced {
+        sections.push(Section {
+            title: "Forced response to engine-order excitation".into(),
+            text: vec![],
+            svgs: vec![svg(plot::forced_svg(fr, "Vibratory torque"))?],
+            tables: vec![rl::forced_table(fr).render()],
+        });
+    }
+    let mut coupling_doc = Value::Null;
+    if let Some(cr) = &r.coupling {
+        let (s, d) = coupling_section(model, cr)?;
+        sections.push(s);
+        coupling_doc = d;
+    }
+    let mut ice_doc = Value::Null;
+    let mut stats_tables = vec![];
+    if let Some(cases) = &r.ice {
+        let (s, d, stats) = ice_sections(model, cases)?;
+        sections.extend(s);
+        ice_doc = d;
+        stats_tables.push(stats.render());
+    }
+    // a section the model cannot have is named with the reason, never silently left out
+    let mut not_analysed = Vec::new();
+    if r.margin.is_none() {
+        not_analysed.push("Ice-class resonance margin: needs `operating.blades` (the number of propeller blades).");
+    }
+    if r.forced.is_none() {
+        not_analysed.push("Forced response: the model has no `[[excitation]]` entries.");
+    }
+    if coupling_doc.is_null() {
+        not_analysed.push(
+            "Coupling dynamic stiffness and damping: no `[[coupling]]` of kind `catalogue` with a `physical_model`.",
+        );
+    }
+    if model.ice_params.is_none() {
+        not_analysed.push("Ice cases 1–4 (time domain): the model has no `[ice]` section.");
+    } else if model.engine.is_none() {
+        not_analysed
+            .push("Ice cases 1–4 (time domain): the model has `[ice]` but no `[engine]` to run it up to speed.");
+    }
+    if !not_analysed.is_empty() {
+        sections.push(Section {
+            title: "Not analysed".into(),
+            text: not_analysed.iter().map(|s| s.to_string()).collect(),
+            svgs: vec![],
+            tables: vec![],
+        });
+    }
+    let time_domain = if r.ice.is_some() {
+        format!(
+            "; the time-domain runs use the built-in Radau IIA (order 5) at rtol {:.0e}",
+            TransientOptions::default().rtol
+        )
+    } else {
+        String::new()
+    };
+    sections.push(Section {
+        title: "Solver statistics".into(),
+        text: vec![format!(
+            "Every eigenpair above meets the residual tolerance {:.0e}{time_domain}.",
+            m.residual_tolerance
+        )],
+        svgs: vec![],
+        tables: stats_tables,
+    });
+    let html = page(&format!("torvib report — {}", model.name), &format!("Model: {}", model.source), &sections);
+    let doc = json!({
+        "model": model.name,
+        "source": model.source,
+        "modes": serde_json::to_value(rl::modes_json(asm, m)).unwrap_or(Value::Null),
+        "campbell": rl::campbell_json(asm, c),
+        "margin": r.margin.as_ref().map(rl::margin_json),
+        "forced": r.forced.as_ref().map(rl::forced_json),
+        "coupling": coupling_doc,
+        "ice": ice_doc,
+        "not_analysed": not_analysed,
+    });
+    let mut text = format!("{} ({})\n\n", model.name, model.source);
+    text += &u.render();
+    text += "\n";
+    text += &cx.render();
+    text += "\n";
+    if let Some(mg) = &r.margin {
+        text += &rl::margin_text(mg);
+    }
+    for n in &not_analysed {
+        text += &format!("Not analysed: {n}\n");
+    }
+    Ok(ReportPages { html, doc, text })
+}
+
+/// The operating band widened by 20 % and the operating band itself \[rpm\], for the Campbell diagram; `None`
+/// without an `[operating]` section.
+pub fn band(model: &Model) -> (Option<[f64; 2]>, Option<[f64; 2]>) {
+    model.operating.as_ref().map_or((None, None), |o| {
+        let (a, b) = (rad_s_to_rpm(o.min_speed), rad_s_to_rpm(o.max_speed));
+        (Some([0.8 * a, 1.2 * b]), Some([a, b]))
+    })
 }
 
 /// The coupling section: the catalogue's C_Tdyn and κ, the linearised physical model and the time-domain rig
 /// at 10 frequencies from 0.05·ω0 to 2·ω0, with hysteresis loops, and the rig's K and κ against the torque
-/// amplitude (1, 10, 30 and 100 % T_KN, and `ice_amplitude` — the largest vibratory torque amplitude of the
-/// coupling in the ice cases, as a fraction of T_KN — when given) at 0.1, 0.5 and 1.0·ω0. `None` when the model
-/// has no physical coupling.
-pub fn coupling_section(
-    model: &Model,
-    runs: Option<CouplingRuns>,
-    ice_amplitude: Option<f64>,
-) -> Result<Option<(Section, Value)>, Error> {
-    let (Some((i, c)), Some(runs)) = (model.physical_couplings.first(), runs) else { return Ok(None) };
+/// amplitude (1, 10, 30 and 100 % T_KN, and the ice's own amplitude when there is one) at 0.1, 0.5 and 1.0·ω0.
+fn coupling_section(model: &Model, runs: &CouplingResults) -> Result<(Section, Value), Error> {
+    let (i, c) = (runs.element, &runs.coupling);
     let opts = RigOptions::default();
-    let pts = runs.sweep;
-    let (k_svg, d_svg) = rc::rig_plots(&pts, &c.name).map_err(out_err)?;
-    let loops = rc::loops_plot(&pts, &c.name).map_err(out_err)?;
-    let mut amps = rig::amplitude::DEFAULT_AMPLITUDES.to_vec();
-    let mut amp_pts = runs.amplitudes;
-    if let Some(a) = ice_amplitude.filter(|a| a.is_finite() && *a > 0.0 && *a <= 3.0) {
-        let w = rig::amplitude::default_frequencies(c);
-        let extra = rig::amplitude::amplitude_sweep(c, &w, &[a], &opts)?;
-        amps.push(a);
-        amps.sort_by(f64::total_cmp);
-        amp_pts.extend(extra);
-        // by frequency, then amplitude, as the table and the plots read them
-        amp_pts.sort_by(|x, y| x.omega.total_cmp(&y.omega).then(x.amplitude.total_cmp(&y.amplitude)));
-    }
+    let pts = &runs.sweep;
+    let (k_svg, d_svg) = rc::rig_plots(pts, &c.name).map_err(out_err)?;
+    let loops = rc::loops_plot(pts, &c.name).map_err(out_err)?;
+    let (amps, amp_pts, ice_amplitude) = (&runs.amplitudes, &runs.amplitude_points, runs.ice_amplitude);
     let tn = c.catalogue.nominal_torque;
-    let (ak_svg, ad_svg) = rc::amplitude_plots(&amp_pts, tn, &c.name).map_err(out_err)?;
+    let (ak_svg, ad_svg) = rc::amplitude_plots(amp_pts, tn, &c.name).map_err(out_err)?;
     let section = Section {
-        title: format!("Coupling `{}`: dynamic stiffness and damping", model.elements[*i].name),
+        title: format!("Coupling `{}`: dynamic stiffness and damping", model.elements[i].name),
         text: vec![
             format!(
                 "{} with {} cells (h = {} mm, C_d·A = {} mm², apparent C_d = {}, air fraction {}): springs alone {} MN·m/rad, with trapped oil {} MN·m/rad.",
@@ -90,15 +212,15 @@ pub fn coupling_section(
                 num(opts.amplitude_fraction * 100.0, 3),
                 opts.steady_tolerance
             ),
-            amplitude_sentence(&amp_pts, &amps, tn, ice_amplitude),
+            amplitude_sentence(amp_pts, amps, tn, ice_amplitude),
         ],
         svgs: vec![k_svg, d_svg, loops, ak_svg, ad_svg],
-        tables: vec![rc::rig_table(&pts).render(), rc::amplitude_table(&amp_pts, tn).render()],
+        tables: vec![rc::rig_table(pts).render(), rc::amplitude_table(amp_pts, tn).render()],
     };
-    let mut doc = rc::rig_json(c, &pts, opts.steady_tolerance);
-    doc["amplitude_points"] = rc::amplitude_json(&amp_pts, tn);
+    let mut doc = rc::rig_json(c, pts, opts.steady_tolerance);
+    doc["amplitude_points"] = rc::amplitude_json(amp_pts, tn);
     doc["ice_amplitude_fraction"] = ice_amplitude.map_or(Value::Null, |a| serde_json::json!(a));
-    Ok(Some((section, doc)))
+    Ok((section, doc))
 }
 
 /// The amplitude paragraph, from the run's own numbers: how K and κ move between the smallest and the largest
@@ -136,64 +258,6 @@ fn amplitude_sentence(pts: &[rig::RigPoint], amps: &[f64], tn: f64, ice: Option<
     )
 }
 
-/// The largest vibratory torque amplitude of the physical coupling during the ice windows of `cases` — half the
-/// peak-to-peak of its propeller-side torque — as a fraction of the coupling's T_KN (the drive train's coupling,
-/// all its cells) [-].
-pub fn ice_coupling_amplitude(model: &Model, cases: &[IceCaseResult]) -> Option<f64> {
-    let (i, c) = model.physical_couplings.first()?;
-    let name = format!("{} T2 (propeller side)", model.elements[*i].name);
-    cases
-        .iter()
-        .filter_map(|k| {
-            let [a, b] = k.run.ice_window?;
-            let (hi, lo) = k.run.channel_range(&name, a, b)?;
-            (hi > lo).then(|| 0.5 * (hi - lo) / c.catalogue.nominal_torque)
-        })
-        .reduce(f64::max)
-}
-
-/// One ice case: the nonlinear run, its linearisation, and the run with the classic linear coupling.
-pub struct IceCaseResult {
-    /// Case number (1–4).
-    pub case: u32,
-    /// The load.
-    pub load: crate::ice::IceLoad,
-    /// Nonlinear run.
-    pub run: TransientResult,
-    /// Linear versus nonlinear.
-    pub comparison: LinearComparison,
-    /// The same case with the classic linear coupling (C_Tstat, damping at [`COUPLING_REF_DAMPING_FREQUENCY`]);
-    /// `None` when the model has no physical coupling (the two runs would be the same).
-    pub classic: Option<TransientResult>,
-}
-
-/// Run ice cases 1–4 of the model's `[ice]` class in parallel. `None` without an `[ice]` or an `[engine]`
-/// section.
-pub fn ice_cases(model: &Model) -> Result<Option<Vec<IceCaseResult>>, Error> {
-    let Some(params) = model.ice_params.clone() else { return Ok(None) };
-    if model.engine.is_none() {
-        return Ok(None);
-    }
-    let out: Result<Vec<IceCaseResult>, Error> = (1..=4u32)
-        .into_par_iter()
-        .map(|case| {
-            let mut p = params.clone();
-            p.case = case;
-            let load = model.ice_load(&p)?;
-            let opts = TransientOptions { ice: Some(load), ..TransientOptions::default() };
-            let (run, comparison) = run_comparison(model, &opts)?;
-            let classic = if model.physical_couplings.is_empty() {
-                None
-            } else {
-                let coupling = CouplingChoice::Linear { reference_frequency: COUPLING_REF_DAMPING_FREQUENCY };
-                Some(crate::transient::run(model, &TransientOptions { coupling, ..opts })?)
-            };
-            Ok(IceCaseResult { case, load, run, comparison, classic })
-        })
-        .collect();
-    out.map(Some)
-}
-
 /// Why the classic coupling answers as it does, from the two runs' own figures: the coupling's twist swing through
 /// the ice in each run (the same torque swing over a larger twist is a softer coupling).
 fn classic_mechanism(model: &Model, physical: &TransientResult, classic: &TransientResult) -> String {
@@ -218,7 +282,7 @@ fn classic_mechanism(model: &Model, physical: &TransientResult, classic: &Transi
 }
 
 /// Sections for the ice cases, their JSON, and the solver statistics table.
-pub fn ice_sections(model: &Model, cases: &[IceCaseResult]) -> Result<(Vec<Section>, Value, Table), Error> {
+fn ice_sections(model: &Model, cases: &[IceCaseResult]) -> Result<(Vec<Section>, Value, Table), Error> {
     let mut sections = Vec::new();
     let mut docs = Vec::new();
     let mut stats = Table::new(

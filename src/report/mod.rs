@@ -1,4 +1,5 @@
-//! Output: text tables, JSON documents, CSV, SVG plots and the HTML report.
+//! Output: text tables, JSON documents, CSV, SVG plots and the HTML pages, rendered from results; nothing here
+//! runs an analysis (the jobs in [`crate::job`] do).
 
 pub mod coupling;
 pub mod finite;
@@ -8,6 +9,7 @@ pub mod layout;
 pub mod linear;
 pub mod plot;
 pub mod schematic;
+pub mod studies;
 pub mod table;
 pub mod transient;
 

@@ -27,8 +27,10 @@ fn register_font() {
     });
 }
 
-/// Plot errors are rare (bad ranges): they are mapped to a message.
-pub type PlotResult = Result<String, String>;
+pub use crate::error::PlotError;
+
+/// An SVG document, or why it could not be drawn (rare: bad ranges).
+pub type PlotResult = Result<String, PlotError>;
 
 // no pure red: the blade-order lines are red. Ten hues that stay apart from each other.
 const PALETTE: [RGBColor; 10] = [
@@ -67,8 +69,8 @@ const AXIS: RGBColor = RGBColor(60, 60, 60);
 type Root<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
 
-fn err<E: std::fmt::Debug>(e: E) -> String {
-    format!("plot: {e:?}")
+fn err<E: std::fmt::Debug>(e: E) -> PlotError {
+    PlotError::Backend { detail: format!("{e:?}") }
 }
 
 fn finite_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -175,7 +177,7 @@ impl Legend {
         (2.0 * LEGEND_PAD + LEGEND_SAMPLE + 8.0 + w, 2.0 * LEGEND_PAD + LEGEND_ROW * self.entries.len() as f64)
     }
 
-    fn draw(&self, root: &Root<'_>, r: &Rect) -> Result<(), String> {
+    fn draw(&self, root: &Root<'_>, r: &Rect) -> Result<(), PlotError> {
         let (x0, y0, x1, y1) = (r.x0 as i32, r.y0 as i32, r.x1.ceil() as i32, r.y1.ceil() as i32);
         root.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.mix(0.92).filled())).map_err(err)?;
         root.draw(&Rectangle::new([(x0, y0), (x1, y1)], RGBColor(150, 150, 150).stroke_width(1))).map_err(err)?;
@@ -201,7 +203,7 @@ impl Legend {
     }
 }
 
-fn draw_pixel_line(root: &Root<'_>, pts: &[(i32, i32)], p: &Pen) -> Result<(), String> {
+fn draw_pixel_line(root: &Root<'_>, pts: &[(i32, i32)], p: &Pen) -> Result<(), PlotError> {
     let style = p.color.stroke_width(p.width);
     match p.dash {
         None => root.draw(&PathElement::new(pts.to_vec(), style)).map_err(err),
@@ -210,7 +212,14 @@ fn draw_pixel_line(root: &Root<'_>, pts: &[(i32, i32)], p: &Pen) -> Result<(), S
 }
 
 /// A marker of radius `r` centred on pixel `c`: filled, or an outline (so stacked markers stay visible).
-fn draw_marker(root: &Root<'_>, c: (i32, i32), m: Marker, r: i32, color: RGBColor, filled: bool) -> Result<(), String> {
+fn draw_marker(
+    root: &Root<'_>,
+    c: (i32, i32),
+    m: Marker,
+    r: i32,
+    color: RGBColor,
+    filled: bool,
+) -> Result<(), PlotError> {
     let (x, y) = c;
     let poly = |pts: &[(f64, f64)]| -> Vec<(i32, i32)> {
         pts.iter().map(|&(dx, dy)| (x + (dx * r as f64).round() as i32, y + (dy * r as f64).round() as i32)).collect()
@@ -298,7 +307,7 @@ fn draw_pen<X, Y>(
     pts: &[(f64, f64)],
     p: &Pen,
     line: bool,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
@@ -331,7 +340,7 @@ fn mesh<X, Y>(
     x_fmt: &dyn Fn(&f64) -> String,
     y_fmt: &dyn Fn(&f64) -> String,
     x_labels: usize,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
@@ -374,7 +383,7 @@ fn builder<'a, 'b>(
 /// Render a plot of `size`: `body` draws everything but the legend, given the extra room to keep free on the
 /// right. The legend goes to the first spot inside the plot that covers no data; when there is none the plot
 /// is drawn again with room for the legend on its right.
-fn render(size: (u32, u32), legend: &Legend, body: impl Fn(&Root<'_>, u32) -> Result<Frame, String>) -> PlotResult {
+fn render(size: (u32, u32), legend: &Legend, body: impl Fn(&Root<'_>, u32) -> Result<Frame, PlotError>) -> PlotResult {
     register_font();
     let lsize = legend.size();
     for outside in [false, true] {
@@ -400,7 +409,7 @@ fn render(size: (u32, u32), legend: &Legend, body: impl Fn(&Root<'_>, u32) -> Re
         }
         return Ok(svg);
     }
-    Err("plot: no room for the legend".into())
+    Err(PlotError::NoRoomForLegend)
 }
 
 /// Width taken right of the plot by boxes drawn there (the Campbell diagram's order labels).

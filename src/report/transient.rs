@@ -1,13 +1,14 @@
 //! Tables, JSON, CSV and plots of the transient ice analysis (thesis figures 5.4–5.18 for this drive train).
 
 use super::html::{Section, page};
-use super::plot::{PlotResult, Series, Style, line_chart, stack};
+use super::plot::{PlotError, PlotResult, Series, Style, line_chart, stack};
 use super::table::{Table, num};
 use crate::ice::IceLoad;
+use crate::job::ice::FigureRuns;
 use crate::model::{ElementKind, Model};
 use crate::transient::linearised::LinearComparison;
 use crate::transient::sweep::SweepOutput;
-use crate::transient::{CouplingChoice, PeakRow, TransientOptions, TransientResult, run};
+use crate::transient::{PeakRow, TransientResult};
 use serde_json::{Value, json};
 
 /// The peak table over the ice window.
@@ -467,7 +468,7 @@ pub fn overview_svg(r: &TransientResult) -> PlotResult {
 }
 
 /// The run-up alone, from rest to the first contact, and the ice window alone, on its own axis [kN·m].
-pub fn run_up_and_ice_svgs(r: &TransientResult) -> Result<Vec<String>, String> {
+pub fn run_up_and_ice_svgs(r: &TransientResult) -> Result<Vec<String>, PlotError> {
     let Some([a, b]) = r.ice_window else { return Ok(vec![overview_svg(r)?]) };
     let settled = r.settling.as_ref().map_or(String::new(), |s| {
         format!(", settled at {} s (ringing left {:.1e})", num(s.settled_time, 4), s.measure_at_start)
@@ -491,7 +492,7 @@ pub fn run_up_and_ice_svgs(r: &TransientResult) -> Result<Vec<String>, String> {
 
 /// The coupling twist \[mrad\] of every physical coupling against its limiter angle ±φ_lim, and the speeds of
 /// the engine, the propeller and the governor's set-point \[rpm\], over the whole run.
-pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, String> {
+pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, PlotError> {
     let (ta, tb) = (r.time.first().copied().unwrap_or(0.0), r.time.last().copied().unwrap_or(1.0));
     let mut twist = Vec::new();
     for (e, h) in &model.physical_couplings {
@@ -531,13 +532,14 @@ pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, St
 /// (file name, content) pairs for the caller to write together.
 ///
 /// The figures compare the hydraulic model (coupling-M) with the linear reference (coupling-ref) at 12 cells
-/// (figs 5.4–5.10) and at 36 cells (figs 5.11–5.18), as the thesis does.
+/// (figs 5.4–5.10) and at 36 cells (figs 5.11–5.18), as the thesis does: `figures` holds those runs
+/// ([`crate::job::ice::figure_runs`]).
 pub fn outputs(
     model: &Model,
     r: &TransientResult,
     cmp: Option<&LinearComparison>,
-    opts: &TransientOptions,
-) -> Result<Vec<(String, String)>, String> {
+    figures: &[FigureRuns],
+) -> Result<Vec<(String, String)>, PlotError> {
     let mut files: Vec<(String, String)> = vec![
         ("time_series.csv".to_string(), time_series_csv(r)),
         ("peaks.csv".to_string(), peak_table(r).to_csv()),
@@ -559,29 +561,12 @@ pub fn outputs(
             tables: vec![comparison_table(c).render()],
         });
     }
-    // thesis figures: hydraulic (coupling-M) and linear (coupling-ref), 12 and 36 cells
-    let cells_now = model.physical_couplings.first().map_or(36, |(_, h)| h.cells);
-    for (cells, figs) in [(12usize, "5.4–5.10"), (36, "5.11–5.18")] {
-        let m = model.with_cells(cells);
-        let hyd = if cells == cells_now && matches!(opts.coupling, CouplingChoice::Hydraulic) {
-            r.clone()
-        } else {
-            run(&m, &TransientOptions { coupling: CouplingChoice::Hydraulic, ..opts.clone() })
-                .map_err(|e| e.to_string())?
-        };
-        let lin = run(
-            &m,
-            &TransientOptions {
-                coupling: CouplingChoice::Linear {
-                    reference_frequency: crate::transient::COUPLING_REF_DAMPING_FREQUENCY,
-                },
-                ..opts.clone()
-            },
-        )
-        .map_err(|e| e.to_string())?;
-        files.push((format!("time_series_{cells}_cells_hydraulic.csv"), time_series_csv(&hyd)));
-        files.push((format!("time_series_{cells}_cells_linear.csv"), time_series_csv(&lin)));
-        let svgs = thesis_figures(&m, &hyd, &lin, cells)?;
+    for f in figures {
+        let (cells, hyd, lin) = (f.cells, &f.hydraulic, &f.linear);
+        let figs = if cells == 12 { "5.4–5.10" } else { "5.11–5.18" };
+        files.push((format!("time_series_{cells}_cells_hydraulic.csv"), time_series_csv(hyd)));
+        files.push((format!("time_series_{cells}_cells_linear.csv"), time_series_csv(lin)));
+        let svgs = thesis_figures(&f.model, hyd, lin, cells)?;
         for (k, s) in svgs.iter().enumerate() {
             files.push((format!("fig_{cells}_cells_{k:02}.svg"), s.clone()));
         }
@@ -597,7 +582,7 @@ pub fn outputs(
                 ),
             ],
             svgs,
-            tables: vec![peak_table(&hyd).render(), peak_table(&lin).render()],
+            tables: vec![peak_table(hyd).render(), peak_table(lin).render()],
         });
     }
     let html = page(&format!("torvib ice transient — {}", model.name), &format!("Model: {}", model.source), &sections);
@@ -612,7 +597,7 @@ pub fn thesis_figures(
     hyd: &TransientResult,
     lin: &TransientResult,
     cells: usize,
-) -> Result<Vec<String>, String> {
+) -> Result<Vec<String>, PlotError> {
     let coupling = m
         .elements
         .iter()
@@ -764,7 +749,7 @@ pub fn stacked(svgs: &[String]) -> String {
 }
 
 /// Overlaid plots per torque channel: nonlinear, linear time domain, linear frequency domain.
-pub fn comparison_svgs(r: &TransientResult, c: &LinearComparison) -> Result<Vec<String>, String> {
+pub fn comparison_svgs(r: &TransientResult, c: &LinearComparison) -> Result<Vec<String>, PlotError> {
     let mut svgs = Vec::new();
     for (o, name) in c.names.iter().enumerate() {
         let t0 = r.ice_window.map_or(0.0, |w| w[0]);

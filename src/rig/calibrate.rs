@@ -79,6 +79,9 @@ impl Parameter {
         }
     }
 
+    /// Every command-line name, for a message: `height, area, air, length or pressure`.
+    pub const NAMES_IN_WORDS: &'static str = "height, area, air, length or pressure";
+
     /// The parameter of a command-line name.
     pub fn from_name(name: &str) -> Option<Parameter> {
         Parameter::ALL.into_iter().find(|p| p.name() == name.trim())

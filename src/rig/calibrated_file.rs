@@ -4,6 +4,20 @@
 use super::calibrate::{Calibration, Parameter};
 use toml_edit::{DocumentMut, Item, value};
 
+/// Why the calibrated coupling file cannot be made from the original's text.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CalibratedFileError {
+    /// The original is not TOML: the parser's error.
+    #[error("{0}")]
+    NotToml(#[from] toml_edit::TomlError),
+    /// The section a fitted value belongs in is not a table.
+    #[error("`{section}` is not a table")]
+    NotATable {
+        /// The section, e.g. `geometry`.
+        section: String,
+    },
+}
+
 /// The text of the calibrated coupling file.
 ///
 /// # Input
@@ -11,10 +25,10 @@ use toml_edit::{DocumentMut, Item, value};
 /// command line that made it (written beside each fitted value).
 ///
 /// # Output
-/// The new file's text, or the parser's message when `original` is not TOML (it was read by the same file
-/// before, so this does not happen for a file torvib loaded).
-pub fn calibrated_file(original: &str, cal: &Calibration, command: &str) -> Result<String, String> {
-    let mut doc: DocumentMut = original.parse().map_err(|e: toml_edit::TomlError| e.to_string())?;
+/// The new file's text, or why it cannot be written: `original` is not TOML, or a section of a fitted value is not
+/// a table (it was read by the same parser before, so neither happens for a file torvib loaded).
+pub fn calibrated_file(original: &str, cal: &Calibration, command: &str) -> Result<String, CalibratedFileError> {
+    let mut doc: DocumentMut = original.parse()?;
     for f in &cal.parameters {
         let key = f.bounds.parameter.key();
         let (section, name) = key.split_once('.').expect("parameter keys are section.name");
@@ -22,7 +36,7 @@ pub fn calibrated_file(original: &str, cal: &Calibration, command: &str) -> Resu
             .entry(section)
             .or_insert(toml_edit::table())
             .as_table_mut()
-            .ok_or_else(|| format!("`{section}` is not a table"))?;
+            .ok_or_else(|| CalibratedFileError::NotATable { section: section.to_string() })?;
         match f.bounds.parameter {
             // an explicit height replaces the load-time calibration to C_Tstat
             Parameter::SpringHeight => {

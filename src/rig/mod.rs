@@ -144,7 +144,7 @@ pub struct RigPoint {
 }
 
 fn solver_error(omega: f64) -> impl Fn(crate::solver::SolverError) -> ComputeError {
-    move |e| ComputeError::failed(format!("rig at ω = {omega} rad/s"), e.to_string())
+    move |e| ComputeError::solver(format!("rig at ω = {omega} rad/s"), e)
 }
 
 /// Run the rig at one frequency, starting on the linearised steady state.
@@ -267,12 +267,7 @@ pub fn run_point_from(
                     ControlFlow::Continue(())
                 })
                 .map_err(|e| {
-                    ComputeError::stopped(
-                        format!("rig at ω = {omega} rad/s"),
-                        e.to_string(),
-                        solver.t(),
-                        solver.stats(),
-                    )
+                    ComputeError::stopped(format!("rig at ω = {omega} rad/s"), e, solver.t(), solver.stats())
                 })?;
             match stop {
                 Stop::Reached | Stop::Interrupted => break,

@@ -233,8 +233,8 @@ pub fn compare(
         max_steps: 2_000_000,
         ..Radau5Options::default()
     };
-    let mut solver = Radau5::new(&sys, 0.0, &vec![0.0; n], opts)
-        .map_err(|e| ComputeError::failed("linear time domain", e.to_string()))?;
+    let mut solver =
+        Radau5::new(&sys, 0.0, &vec![0.0; n], opts).map_err(|e| ComputeError::solver("linear time domain", e))?;
     let mut states: Vec<Vec<f64>> = Vec::with_capacity(steps_out);
     let mut next = 0usize;
     loop {
@@ -249,7 +249,7 @@ pub fn compare(
                 }
                 ControlFlow::Continue(())
             })
-            .map_err(|e| ComputeError::failed("linear time domain", e.to_string()))?;
+            .map_err(|e| ComputeError::solver("linear time domain", e))?;
         match stop {
             Stop::Event(_) => solver.system_changed(),
             _ => break,

@@ -8,7 +8,7 @@ pub mod settle;
 pub mod sweep;
 
 use crate::assembly::{Assembly, OutputKind};
-use crate::error::{ComputeError, Error, InputError};
+use crate::error::{ComputeError, Error, InputError, StopReason};
 use crate::model::{ElementKind, End, Model};
 use crate::solver::{Radau5, Radau5Options, SolverStats, Stop, Tolerance};
 pub use drive_train::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
@@ -385,7 +385,7 @@ fn tolerances(dt: &DriveTrain) -> Vec<f64> {
 }
 
 fn compute(context: &str) -> impl Fn(crate::solver::SolverError) -> Error + '_ {
-    move |e| ComputeError::failed(context.to_string(), e.to_string()).into()
+    move |e| ComputeError::solver(context, e).into()
 }
 
 /// Channels computed from a physical state.
@@ -515,8 +515,9 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
         ..Radau5Options::default()
     };
     let mut solver = Radau5::new(&dt, 0.0, &x0, options).map_err(compute("transient: solver setup"))?;
-    let stopped =
-        |s: &Radau5, reason: String| -> Error { ComputeError::stopped("transient", reason, s.t(), s.stats()).into() };
+    let stopped = |s: &Radau5, reason: StopReason| -> Error {
+        ComputeError::stopped("transient", reason, s.t(), s.stats()).into()
+    };
     let limits = RunLimits::new(model, opts);
     // end time: the ice sequence's end is known once it starts (its duration in angle at the bollard speed is
     // only an estimate before): integrate to a provisional end and extend
@@ -585,7 +586,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                     }
                     ControlFlow::Continue(())
                 })
-                .map_err(|e| stopped(&solver, e.to_string()))?;
+                .map_err(|e| stopped(&solver, e.into()))?;
             for (ts, xs) in recorded {
                 let x = dt.physical(&xs);
                 time.push(ts);
@@ -600,7 +601,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
                     w.sample(ts, theta, &channel_values(&mut dt, ts, &x));
                 }
                 if let Some(reason) = w.overdue(solver.t()) {
-                    return Err(stopped(&solver, reason));
+                    return Err(stopped(&solver, reason.into()));
                 }
                 // settled: the first contact at the next propeller angle at the start phase
                 let x = dt.physical(solver.x());
@@ -669,7 +670,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
         // a run that cannot begin or end its ice sequence stops here, within its stated simulated time
         let theta = dt.propeller.as_ref().map_or(0.0, |p| dt.physical(solver.x())[p.dof.0] * p.dof.1);
         if let Some(reason) = limits.exceeded(solver.t(), theta, armed, ice_begin, ice_end) {
-            return Err(stopped(&solver, reason));
+            return Err(stopped(&solver, reason.into()));
         }
     }
     let xf = dt.physical(solver.x());

@@ -276,29 +276,89 @@ pub fn fingerprint(model: &Model, spec: &SweepSpec, base: &TransientOptions) -> 
     format!("{hash:016x}")
 }
 
+/// Which sweep a shard output belongs to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepIdentity {
+    /// The sweep's number of cases.
+    pub cases: usize,
+    /// The model's name.
+    pub model: String,
+    /// The sweep's fingerprint.
+    pub fingerprint: String,
+}
+
+impl SweepIdentity {
+    fn of(s: &SweepOutput) -> Box<Self> {
+        Box::new(SweepIdentity { cases: s.total_cases, model: s.model.clone(), fingerprint: s.fingerprint.clone() })
+    }
+}
+
+/// Why shard outputs do not merge into one sweep.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MergeError {
+    /// No shard outputs were given.
+    #[error("no shard outputs to merge")]
+    NoShards,
+    /// A shard is of another sweep than the first one.
+    #[error(
+        "shard {}/{} belongs to another sweep ({} cases of `{}`, fingerprint {}; the first shard's: {} cases of \
+         `{}`, fingerprint {}): another model, other sweep options or another torvib version",
+        shard.0,
+        shard.1,
+        this.cases,
+        this.model,
+        this.fingerprint,
+        first.cases,
+        first.model,
+        first.fingerprint
+    )]
+    OtherSweep {
+        /// The shard (I, N).
+        shard: (usize, usize),
+        /// Its sweep (boxed: the error stays small on the success path).
+        this: Box<SweepIdentity>,
+        /// The first shard's sweep.
+        first: Box<SweepIdentity>,
+    },
+    /// Case `index` is in none of the shards, or in more than one.
+    #[error("case {index} is missing or repeated in the shards")]
+    MissingOrRepeated {
+        /// The case's index in the sweep.
+        index: usize,
+    },
+    /// The shards hold fewer (or more) cases than the sweep has.
+    #[error("the shards hold {held} of {total} cases")]
+    Incomplete {
+        /// Cases in the shards.
+        held: usize,
+        /// Cases of the sweep.
+        total: usize,
+    },
+}
+
 /// Merge shard outputs into the full table; fails if a case is missing or repeated, or the shards disagree.
-pub fn merge(parts: &[SweepOutput]) -> Result<SweepOutput, String> {
-    let first = parts.first().ok_or("no shard outputs to merge")?;
+pub fn merge(parts: &[SweepOutput]) -> Result<SweepOutput, MergeError> {
+    let first = parts.first().ok_or(MergeError::NoShards)?;
     let total = first.total_cases;
     let mut rows: Vec<SweepRow> = Vec::with_capacity(total);
     for p in parts {
         if p.total_cases != total || p.model != first.model || p.fingerprint != first.fingerprint {
-            return Err(format!(
-                "shard {}/{} belongs to another sweep ({} cases of `{}`, fingerprint {}; the first shard's: {} cases \
-                 of `{}`, fingerprint {}): another model, other sweep options or another torvib version",
-                p.shard.0, p.shard.1, p.total_cases, p.model, p.fingerprint, total, first.model, first.fingerprint
-            ));
+            return Err(MergeError::OtherSweep {
+                shard: p.shard,
+                this: SweepIdentity::of(p),
+                first: SweepIdentity::of(first),
+            });
         }
         rows.extend(p.rows.iter().cloned());
     }
     rows.sort_by_key(|r| r.case.index);
     for (i, r) in rows.iter().enumerate() {
         if r.case.index != i {
-            return Err(format!("case {i} is missing or repeated in the shards"));
+            return Err(MergeError::MissingOrRepeated { index: i });
         }
     }
     if rows.len() != total {
-        return Err(format!("the shards hold {} of {total} cases", rows.len()));
+        return Err(MergeError::Incomplete { held: rows.len(), total });
     }
     Ok(SweepOutput {
         model: first.model.clone(),
