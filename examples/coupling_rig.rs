@@ -13,7 +13,7 @@ fn main() {
     println!(
         "{}: {} cells, ω0 = {} rad/s, T_KN = {:.1} kN·m, C_Tstat = {:.3} MN·m/rad (springs alone {:.3} MN·m/rad)",
         c.name,
-        c.cells,
+        c.cells(),
         c.catalogue.characteristic_frequency,
         c.catalogue.nominal_torque / 1e3,
         c.catalogue.static_stiffness / 1e6,

@@ -125,6 +125,7 @@ impl Element for Spring {
             kind: OutputKind::ElementTorque { element },
             terms: map[0].clone(),
             law: TorqueLaw::Spring { stiffness: self.stiffness, damping: self.damping },
+            alias: false,
         }]
     }
 }

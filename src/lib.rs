@@ -23,8 +23,11 @@
 //!    ([`coupling::hydraulic`]) with its statics and linearisation, the leaf spring's exact beam modes
 //!    ([`coupling::hydraulic::beam`]); [`coupling::hydraulic::rig`] measures it in the time domain.
 //! 6. **Ice** ([`ice`]): the rules' Q_max and torque sequences; [`engine`] and [`propeller`] the sources and sinks;
-//!    [`transient::run`] the drive train from rest through the ice, [`transient::linearised`] the linear answers,
-//!    [`transient::sweep`] sweeps and shards.
+//!    [`transient::run`] the drive train from rest through the ice: its ODE ([`transient::DriveTrain`]) is a loop
+//!    over the assembly, the loads at the nodes ([`transient::Load`]: engine and governor, harmonics, propeller and
+//!    ice) and the nonlinear elements (the hydraulic couplings), and its recorded channels are typed keys
+//!    ([`transient::ChannelKey`]); [`transient::linearised`] the linear answers, [`transient::sweep`] sweeps and
+//!    shards.
 //! 7. **The solver** ([`solver`]): Radau IIA (order 5) with events, dense output and statistics.
 //! 8. **The main jobs** ([`job`]): `job::report::build` runs every analysis of `torvib report` and returns one
 //!    result struct; `job::studies::run` and `job::ice` do the same for the coupling studies and an ice case.

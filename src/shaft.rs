@@ -235,9 +235,16 @@ impl Element for UniformShaft {
                     kind: kind.clone(),
                     terms: terms.clone(),
                     law: TorqueLaw::Direct,
+                    alias: true,
                 });
             }
-            outputs.push(Output { name: format!("{name}.{suffix}"), kind, terms, law: TorqueLaw::Direct });
+            outputs.push(Output {
+                name: format!("{name}.{suffix}"),
+                kind,
+                terms,
+                law: TorqueLaw::Direct,
+                alias: false,
+            });
         }
         outputs
     }

@@ -243,3 +243,110 @@ fn hydraulic_coupling_linearised_in_the_time_domain_equals_its_frequency_domain_
         println!("{}: worst relative difference of Z over ω = {omegas:?} rad/s: {worst:.2e}", c.name);
     }
 }
+
+/// The reference train with a 3:1 reduction gear between the flange and a gear wheel (the shaft line turns
+/// slower), so that the gear's speed ratio enters every node's DOF map.
+fn geared_reference_text() -> String {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/reference_drive_train.toml"))
+        .expect("bundled reference train");
+    let text = text.replace(
+        "[[distributed_shaft]]\nname = \"shaft\"\nfrom = \"flange\"",
+        "[[inertia]]\nname = \"wheel\"\ninertia = 120.0\n\n[[gear]]\nname = \"gearbox\"\nfrom = \"flange\"\nto = \"wheel\"\n\
+         ratio = 3.0\n\n[[distributed_shaft]]\nname = \"shaft\"\nfrom = \"wheel\"",
+    );
+    assert!(text.contains("[[gear]]"), "the reference file's shaft entry moved: update the test's edit");
+    // the physical model's file is resolved next to the model: point at the bundled one
+    text.replace(
+        "physical_model = \"bc_110_10_45.toml\"",
+        &format!("physical_model = \"{}/data/bc_110_10_45.toml\"", env!("CARGO_MANIFEST_DIR")),
+    )
+}
+
+#[test]
+fn engine_gear_and_propeller_in_the_drive_train_ode_linearise_to_the_frequency_domain_assembly() {
+    // The whole time-domain train with the classic coupling, the governor off (the engine delivers a constant
+    // torque, as the frequency domain takes it: an inertia with no stiffness or damping of its own) and no
+    // harmonics: its right-hand side D·ẋ = f linearised by central differences about a turning state must be
+    // −K and −C of the frequency domain's assembly of the same model, with the open-water propeller's damping
+    // dQ/dω at that speed, through the gear's DOF map.
+    use torvib::transient::{CouplingChoice, PropellerCondition, TransientOptions, build};
+    let path = std::env::temp_dir().join(format!("torvib-stamps-{}-geared.toml", std::process::id()));
+    std::fs::write(&path, geared_reference_text()).unwrap();
+    let model = torvib::model::Model::from_file(&path).expect("the geared reference train is valid");
+    let reference_frequency = 43.0;
+    let opts = TransientOptions {
+        coupling: CouplingChoice::Linear { reference_frequency },
+        condition: PropellerCondition::OpenWater,
+        governor: false,
+        engine_torque: 2.0e5,
+        harmonics: false,
+        ice: None,
+        ..TransientOptions::default()
+    };
+    let mut dt = build(&model, &opts).expect("the time-domain train");
+    // the frequency domain's model: the catalogue coupling as the classic linear one, the same assembly
+    let mut linear = model.clone();
+    for e in &mut linear.elements {
+        if let torvib::model::ElementKind::CatalogueCoupling(c) = &e.kind {
+            let s = c.catalogue.classic_linear(reference_frequency);
+            e.kind = torvib::model::ElementKind::LinearCoupling { stiffness: s.stiffness, damping: s.damping };
+        }
+    }
+    let asm = torvib::assembly::Assembly::new(&linear);
+    let nd = dt.nd;
+    assert_eq!(asm.n(), nd, "the same DOFs in both domains");
+    // a turning state: the rigid rotation at 12 rad/s of the speed node, small twists and vibration speeds
+    let speed = 12.0;
+    let mut x = vec![0.0; dt.n()];
+    let mut rng = torvib::la::dense::XorShift::new(11);
+    for (i, node) in model.nodes.iter().enumerate() {
+        let (d, s) = asm.node_dof(i);
+        let ratio = model.speed_ratios[i];
+        assert!(ratio > 0.0, "node {} turns with the speed node", node.name);
+        x[d] = (0.7 + 1e-3 * rng.next_f64()) * ratio / s;
+        x[nd + d] = speed * ratio / s;
+    }
+    for d in 0..nd {
+        x[nd + d] += 1e-2 * (rng.next_f64() - 0.5);
+    }
+    let rhs = |dt: &mut torvib::transient::DriveTrain, x: &[f64]| {
+        let mut f = vec![0.0; x.len()];
+        dt.rhs_physical(0.0, x, &mut f);
+        f
+    };
+    // the assembly's propeller damping at the state's own speed of the speed node (vibration included)
+    let speed_node = model.operating.as_ref().expect("the reference train has [operating]").speed_node;
+    let (ds, ss) = asm.node_dof(speed_node);
+    let speed = x[nd + ds] * ss / model.speed_ratios[speed_node];
+    let (k, c) = asm.stiffness_damping(speed, 0.0);
+    let (kd, cd) = (asm.pattern.to_dense(&k), asm.pattern.to_dense(&c));
+    let scale_k = (0..nd).flat_map(|i| (0..nd).map(move |j| (i, j))).fold(0.0f64, |m, (i, j)| m.max(kd[(i, j)].abs()));
+    let scale_c = (0..nd).flat_map(|i| (0..nd).map(move |j| (i, j))).fold(0.0f64, |m, (i, j)| m.max(cd[(i, j)].abs()));
+    let (mut worst_k, mut worst_c) = (0.0f64, 0.0f64);
+    for j in 0..nd {
+        for (block, h) in [(0usize, 1e-4), (nd, 1e-3)] {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[block + j] += h;
+            xm[block + j] -= h;
+            let (fp, fm) = (rhs(&mut dt, &xp), rhs(&mut dt, &xm));
+            for i in 0..nd {
+                let jac = (fp[nd + i] - fm[nd + i]) / (2.0 * h);
+                if block == 0 {
+                    worst_k = worst_k.max((jac + kd[(i, j)]).abs() / scale_k);
+                } else {
+                    worst_c = worst_c.max((jac + cd[(i, j)]).abs() / scale_c);
+                }
+            }
+        }
+    }
+    // the forces are linear in q and quadratic in v (the propeller law): central differences are exact up to
+    // rounding, ε·|f|/h relative to the largest entry
+    eprintln!("geared train, {nd} DOFs: |∂f/∂q + K| ≤ {worst_k:.2e}·max|K|, |∂f/∂v + C| ≤ {worst_c:.2e}·max|C|");
+    assert!(worst_k < 1e-7, "∂f/∂q against −K: worst {worst_k:.2e} of max |K|");
+    assert!(worst_c < 1e-7, "∂f/∂v against −C: worst {worst_c:.2e} of max |C|");
+    // the engine row is in the loop above: with its constant torque it adds no stiffness or damping, as in the
+    // frequency domain, where it is its node's inertia alone (the governor, a PI law on the speed with a time
+    // constant of seconds, is left out of the torsional analyses by convention and only the time domain has it)
+    let e = dt.engine().expect("the reference train has an engine");
+    assert_eq!(e.fixed_torque, Some(opts.engine_torque));
+}

@@ -349,3 +349,61 @@ fn bad_ice_input_exits_2_with_a_clear_message() {
     let path = temp_file("no_engine.toml", &format!("{}{}", &text[..start], &text[end..]));
     assert_exit_2(&["ice", path.to_str().unwrap(), "--coupling", "linear"], "key `engine`");
 }
+
+/// The reference train with its coupling split into two hydraulic couplings in series, each of twice the cells
+/// (the pair is as stiff as the one), joined by a 50 kg·m² intermediate flange.
+fn tandem_reference() -> Model {
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{dir}/data/reference_drive_train.toml")).unwrap();
+    let one = text[text.find("[[coupling]]").unwrap()..text.find("[[distributed_shaft]]").unwrap()].to_string();
+    let physical = format!("physical_model = \"{dir}/data/bc_110_10_45.toml\"");
+    let half = |name: &str, from: &str, to: &str| {
+        one.replace("name = \"coupling\"", &format!("name = \"{name}\""))
+            .replace("from = \"engine\"", &format!("from = \"{from}\""))
+            .replace("to = \"flange\"", &format!("to = \"{to}\""))
+            .replace("static_stiffness = 14.1e6", "static_stiffness = 28.2e6")
+            .replace("nominal_torque = 654.0e3", "nominal_torque = 1308.0e3")
+            .replace("cells = 36", "cells = 72")
+            .replace("physical_model = \"bc_110_10_45.toml\"", &physical)
+    };
+    let pair = format!(
+        "[[inertia]]\nname = \"intermediate\"\ninertia = 50.0\n\n{}{}",
+        half("coupling A", "engine", "intermediate"),
+        half("coupling B", "intermediate", "flange")
+    );
+    let text = text.replace(&one, &pair);
+    assert!(text.contains("coupling B"), "the reference file's coupling entry moved: update the test's edit");
+    Model::from_toml(&text, "tandem reference").expect("the tandem train is valid")
+}
+
+#[test]
+fn every_hydraulic_coupling_of_a_train_is_simulated_and_energy_still_balances() {
+    let model = tandem_reference();
+    assert_eq!(model.physical_couplings().len(), 2);
+    let r = run(&model, &TransientOptions::default()).unwrap();
+    assert!(r.coupling.matches("hydraulic").count() == 2, "both couplings modelled: {}", r.coupling);
+    for name in ["coupling A", "coupling B"] {
+        for q in ["T1 (engine side)", "T2 (propeller side)", "twist", "p_A − p_B", "limiter contact"] {
+            assert!(r.channel(&format!("{name} {q}")).is_some(), "channel `{name} {q}`");
+        }
+    }
+    let e = &r.energy;
+    let closure = (e.engine - e.propeller - e.ice - e.dissipated - e.stored).abs() / e.engine;
+    println!("tandem: engine {:.6} MJ, balance error {closure:.2e}", e.engine / 1e6);
+    assert!(closure <= 1e-4, "balance error {closure:e}");
+    // in series the two transmit the same mean torque over the settled revolution before the ice: the
+    // intermediate flange's mean acceleration is zero there (J·θ̈ = T2,A − T1,B)
+    let t0 = r.ice_window.expect("the ice came")[0];
+    let w = r.channel("propeller speed").unwrap();
+    let k0 = r.time.partition_point(|t| *t < t0);
+    let period = std::f64::consts::TAU / w.values[k0].abs();
+    let mean = |n: &str| {
+        let c = r.channel(n).unwrap();
+        let v: Vec<f64> =
+            r.time.iter().zip(&c.values).filter(|(t, _)| **t >= t0 - period && **t < t0).map(|(_, v)| *v).collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let (out_a, in_b) = (mean("coupling A T2 (propeller side)"), mean("coupling B T1 (engine side)"));
+    println!("mean torque before the ice: A delivers {out_a:.1} N·m, B takes {in_b:.1} N·m");
+    assert!((out_a - in_b).abs() <= 1e-3 * out_a.abs(), "A delivers {out_a} N·m, B takes {in_b} N·m");
+}

@@ -233,7 +233,7 @@ fn a_checked_spring_height_is_refused_as_the_file_refuses_it() {
         assert!(code.contains("key `geometry.spring_height`"), "{code}");
     }
     // the pitch 2π·r1/n = 2π·0.135/12 ≈ 0.0707 m bounds h: 0.07 fits, and the copy has it
-    assert_eq!(c.try_with_spring_height(0.07).unwrap().spring_height, 0.07);
+    assert_eq!(c.try_with_spring_height(0.07).unwrap().spring_height(), 0.07);
 }
 
 #[test]

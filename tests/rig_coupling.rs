@@ -47,7 +47,7 @@ fn calibrated_spring_height_gives_the_catalogue_static_stiffness() {
     assert!((k - 4.7e6).abs() / 4.7e6 < 1e-9);
     // k ∝ h³ for the uniform cantilever: from the thesis's mean height 31.5 mm
     let thesis = c.with_spring_height(0.0315);
-    let ratio = (c.spring_height / 0.0315).powi(3);
+    let ratio = (c.spring_height() / 0.0315).powi(3);
     assert!((k / statics::free_oil_stiffness(&thesis) - ratio).abs() / ratio < 1e-12);
 }
 
@@ -95,12 +95,8 @@ fn energy_balance_closes_over_a_steady_cycle() {
         (coupling(), 0.3 * w0, 0.1),
         (coupling(), 1.5 * w0, 0.1),
         (
-            {
-                let mut c = coupling();
-                c.modes = 2; // retained flexible modes with modal damping
-                c.modal_damping_ratio = 0.05;
-                c
-            },
+            // retained flexible modes with modal damping
+            coupling().with_spring_modes(2, 0.05),
             w0,
             0.1,
         ),
@@ -111,7 +107,7 @@ fn energy_balance_closes_over_a_steady_cycle() {
         let e = p.energy;
         assert!(e.relative_error() < 1e-4, "ω = {w}, amplitude {amp}: {e:?}");
         assert!(e.slit > 0.0);
-        if c.modes > 0 {
+        if c.modes() > 0 {
             assert!(e.modal > 0.0);
         }
         if amp > 1.0 {
@@ -135,7 +131,7 @@ fn one_scaled_cell_equals_modelling_every_cell() {
     let c = coupling();
     let w = c.characteristic();
     let one = run_point(&c, w, &RigOptions::default()).unwrap();
-    let all = run_point(&c, w, &RigOptions { modelled_cells: c.cells, ..RigOptions::default() }).unwrap();
+    let all = run_point(&c, w, &RigOptions { modelled_cells: c.cells(), ..RigOptions::default() }).unwrap();
     for (a, b) in [
         (one.dynamic_stiffness, all.dynamic_stiffness),
         (one.damping_factor, all.damping_factor),

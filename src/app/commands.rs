@@ -526,7 +526,7 @@ fn coupling_info(path: Option<PathBuf>, out: &OutputArgs) -> Result<Outcome, Err
     let doc = json!({
         "coupling": c.name,
         "derived": c.derived_values().iter().map(|(s, v, u, e)| json!({"symbol": s, "value": v, "unit": u, "equation": e})).collect::<Vec<_>>(),
-        "spring_height_m": c.spring_height,
+        "spring_height_m": c.spring_height(),
         "spring_height_calibrated": c.spring_height_calibrated,
         "static_stiffness_free_oil": hydraulic::statics::free_oil_stiffness(&c),
         "static_stiffness_trapped_oil": hydraulic::statics::trapped_oil_stiffness(&c),
@@ -549,7 +549,7 @@ fn rig_setup(path: &Option<PathBuf>, a: &RigArgs) -> Result<(HydraulicCoupling, 
     }
     if let Some(h) = a.spring_height {
         let h = finite_arg("--spring-height", h, f64::MIN_POSITIVE)?;
-        if h >= c.spring_length() || h >= 2.0 * std::f64::consts::PI * c.inner_radius / c.cells as f64 {
+        if h >= c.spring_length() || h >= 2.0 * std::f64::consts::PI * c.inner_radius() / c.cells() as f64 {
             return Err(InputError::argument("--spring-height", format!("{h} m does not fit the cell")).into());
         }
         c = c.with_spring_height(h);
@@ -572,8 +572,8 @@ fn rig_command(path: Option<PathBuf>, a: &RigArgs, out: &OutputArgs) -> Result<O
     let text = format!(
         "{} ({} cells, h = {} mm, C_d·A = {} m², air fraction {}): springs alone {} N·m/rad, with trapped oil {} N·m/rad\n\n{}",
         c.name,
-        c.cells,
-        num(c.spring_height * 1e3, 5),
+        c.cells(),
+        num(c.spring_height() * 1e3, 5),
         num(c.orifice_area, 4),
         num(c.oil.air_fraction, 4),
         num(hydraulic::statics::free_oil_stiffness(&c), 6),
@@ -623,7 +623,7 @@ fn rig_amplitudes(
     let text = format!(
         "{} ({} cells, T_KN = {} N·m): the rig's K and κ against the torque amplitude\n\n{}",
         c.name,
-        c.cells,
+        c.cells(),
         num(tn, 6),
         t.render()
     );

@@ -192,12 +192,14 @@ impl Assembly {
                 kind: OutputKind::NodeAngle,
                 terms: vec![node_dof[i]],
                 law: TorqueLaw::Direct,
+                alias: false,
             });
             outputs.push(Output {
                 name: format!("{}.speed", node.name),
                 kind: OutputKind::NodeSpeed,
                 terms: vec![node_dof[i]],
                 law: TorqueLaw::Rate,
+                alias: false,
             });
         }
         // every element alike: its stamp scattered through its local map (or kept for evaluation at ω), its outputs

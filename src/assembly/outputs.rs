@@ -54,6 +54,9 @@ pub struct Output {
     pub terms: Vec<(usize, f64)>,
     /// The factor applied to the combination.
     pub law: TorqueLaw,
+    /// Another name for an output listed beside it (a distributed shaft's bare `NAME` repeats `NAME.from`):
+    /// analyses that report every output leave it out.
+    pub alias: bool,
 }
 
 impl Output {
@@ -64,11 +67,6 @@ impl Output {
             OutputKind::NodeSpeed => "rad/s",
             _ => "N·m",
         }
-    }
-
-    /// True for the end torque of a distributed shaft.
-    pub fn kind_is_shaft_end(&self) -> bool {
-        matches!(self.kind, OutputKind::ShaftEndTorque { .. })
     }
 
     /// The factor multiplying the combination at ω.

@@ -110,6 +110,7 @@ impl Element for CatalogueCoupling {
             kind: OutputKind::ElementTorque { element },
             terms: map[0].clone(),
             law: TorqueLaw::Catalogue(self.clone()),
+            alias: false,
         }]
     }
 }

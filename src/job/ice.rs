@@ -50,7 +50,7 @@ pub struct FigureRuns {
 /// The runs of the thesis figures for each of [`FIGURE_CELLS`], with the options `opts` of the run `r` (reused
 /// as the hydraulic run where it already is one at that cell count).
 pub fn figure_runs(model: &Model, r: &TransientResult, opts: &TransientOptions) -> Result<Vec<FigureRuns>, Error> {
-    let cells_now = model.physical_coupling().map_or(36, |(_, h)| h.cells);
+    let cells_now = model.physical_coupling().map_or(36, |(_, h)| h.cells());
     let mut out = Vec::with_capacity(FIGURE_CELLS.len());
     for cells in FIGURE_CELLS {
         let m = model.with_cells(cells);

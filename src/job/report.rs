@@ -9,7 +9,7 @@ use crate::ice::IceLoad;
 use crate::linear::{self, Campbell, ForcedResponse, Margin, ModeOptions, Modes};
 use crate::model::{Model, rad_s_to_rpm, rpm_to_rad_s};
 use crate::transient::linearised::{LinearComparison, run_comparison};
-use crate::transient::{COUPLING_REF_DAMPING_FREQUENCY, CouplingChoice, TransientOptions, TransientResult};
+use crate::transient::{COUPLING_REF_DAMPING_FREQUENCY, ChannelKey, CouplingChoice, TransientOptions, TransientResult};
 use rayon::prelude::*;
 
 /// The stages of [`build`], told to its progress callback as each begins.
@@ -195,12 +195,15 @@ fn coupling_runs(model: &Model) -> Result<Option<RigRuns>, Error> {
 /// all its cells) [-].
 pub fn ice_coupling_amplitude(model: &Model, cases: &[IceCaseResult]) -> Option<f64> {
     let (i, c) = model.physical_coupling()?;
-    let name = format!("{} T2 (propeller side)", model.elements[i].name);
+    let key = ChannelKey::Coupling {
+        element: model.elements[i].name.clone(),
+        quantity: crate::transient::CouplingQuantity::OuterTorque,
+    };
     cases
         .iter()
         .filter_map(|k| {
             let [a, b] = k.run.ice_window?;
-            let (hi, lo) = k.run.channel_range(&name, a, b)?;
+            let (hi, lo) = k.run.channel_range(&key, a, b)?;
             (hi > lo).then(|| 0.5 * (hi - lo) / c.catalogue.nominal_torque)
         })
         .reduce(f64::max)

@@ -58,12 +58,8 @@ pub fn forced_response(asm: &Assembly, speeds: &[f64]) -> Result<ForcedResponse,
     let outputs: Vec<usize> = (0..asm.outputs.len())
         .filter(|&i| {
             let o = &asm.outputs[i];
-            // distributed shafts: the `.from`/`.to` outputs (the bare name repeats `.from`)
-            match o.kind {
-                OutputKind::NodeAngle | OutputKind::NodeSpeed => false,
-                OutputKind::ElementTorque { .. } => true,
-                OutputKind::ShaftEndTorque { .. } => o.name.contains('.'),
-            }
+            // the torques; a distributed shaft's bare name repeats its `.from` end
+            !matches!(o.kind, OutputKind::NodeAngle | OutputKind::NodeSpeed) && !o.alias
         })
         .collect();
     let forces: Vec<Vec<c64>> = harmonics

@@ -267,7 +267,7 @@ impl Model {
         let mut m = self.clone();
         for e in &mut m.elements {
             if let ElementKind::CatalogueCoupling(CouplingRecord { catalogue: c, physical: Some(h) }) = &mut e.kind {
-                let f = cells as f64 / h.cells as f64;
+                let f = cells as f64 / h.cells() as f64;
                 c.static_stiffness *= f;
                 c.nominal_torque *= f;
                 **h = h.with_cells(cells);

@@ -420,7 +420,8 @@ impl Validator<'_> {
                 key,
                 format!(
                     "its static stiffness ({} cells) is {ks} N·m/rad, the catalogue data here say {} N·m/rad",
-                    hc.cells, cat.static_stiffness
+                    hc.cells(),
+                    cat.static_stiffness
                 ),
             ));
         }

@@ -18,11 +18,11 @@ pub fn parameters_table(c: &HydraulicCoupling) -> Table {
     row("omega_0", c.catalogue.characteristic_frequency, "rad/s", "Table A.1");
     row("T_KN", c.catalogue.nominal_torque, "N·m", "Table A.1");
     row("J1, J2", c.catalogue.inner_inertia, "kg·m²", "Table A.1 (J1)");
-    row("n_cell", c.cells as f64, "-", "Table A.2");
-    row("r1", c.inner_radius, "m", "Table A.2");
-    row("r2", c.outer_radius, "m", "Table A.2");
+    row("n_cell", c.cells() as f64, "-", "Table A.2");
+    row("r1", c.inner_radius(), "m", "Table A.2");
+    row("r2", c.outer_radius(), "m", "Table A.2");
     let hs = if c.spring_height_calibrated { "calibrated to C_Tstat" } else { "eq A.2 / file" };
-    row("h (uniform spring)", c.spring_height, "m", hs);
+    row("h (uniform spring)", c.spring_height(), "m", hs);
     for (s, v, u, e) in c.derived_values() {
         row(s, v, u, &format!("eq {e}"));
     }
@@ -236,8 +236,8 @@ pub fn rig_point_json(p: &RigPoint) -> Value {
 pub fn rig_json(c: &HydraulicCoupling, points: &[RigPoint], steady_tolerance: f64) -> Value {
     json!({
         "coupling": c.name,
-        "cells": c.cells,
-        "spring_height_m": c.spring_height,
+        "cells": c.cells(),
+        "spring_height_m": c.spring_height(),
         "discharge_coefficient": c.discharge_coefficient,
         "orifice_area_m2": c.orifice_area,
         "air_fraction": c.oil.air_fraction,

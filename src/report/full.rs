@@ -197,8 +197,8 @@ fn coupling_section(model: &Model, runs: &CouplingResults) -> Result<(Section, V
             format!(
                 "{} with {} cells (h = {} mm, C_d·A = {} mm², apparent C_d = {}, air fraction {}): springs alone {} MN·m/rad, with trapped oil {} MN·m/rad.",
                 c.name,
-                c.cells,
-                num(c.spring_height * 1e3, 5),
+                c.cells(),
+                num(c.spring_height() * 1e3, 5),
                 num(c.orifice_area * 1e6, 4),
                 num(c.discharge_coefficient, 3),
                 num(c.oil.air_fraction, 3),
@@ -262,10 +262,10 @@ fn amplitude_sentence(pts: &[rig::RigPoint], amps: &[f64], tn: f64, ice: Option<
 /// the ice in each run (the same torque swing over a larger twist is a softer coupling).
 fn classic_mechanism(model: &Model, physical: &TransientResult, classic: &TransientResult) -> String {
     let Some((i, _)) = model.physical_coupling() else { return String::new() };
-    let name = format!("{} twist", model.elements[i].name);
+    let name = &model.elements[i].name;
     let swing = |r: &TransientResult| {
         let [a, b] = r.ice_window?;
-        r.channel_range(&name, a, b).map(|(hi, lo)| hi - lo)
+        r.channel_range(&r.twist(name)?.key, a, b).map(|(hi, lo)| hi - lo)
     };
     match (swing(physical), swing(classic)) {
         (Some(p), Some(c)) if p > 0.0 && c > 0.0 => format!(

@@ -8,7 +8,7 @@ use crate::job::ice::FigureRuns;
 use crate::model::{ElementKind, Model};
 use crate::transient::linearised::LinearComparison;
 use crate::transient::sweep::SweepOutput;
-use crate::transient::{PeakRow, TransientResult};
+use crate::transient::{Channel, ChannelKey, CouplingQuantity, PeakRow, TransientResult};
 use serde_json::{Value, json};
 
 /// The peak table over the ice window.
@@ -157,11 +157,11 @@ pub struct SimplifiedEstimate {
 fn engine_torque_before_ice(model: &Model, r: &TransientResult) -> Option<f64> {
     let t0 = r.ice_window?[0];
     let node = model.propeller.as_ref()?.node;
-    let speed = r.channel(&format!("{} speed", model.nodes[node].name))?;
+    let speed = r.channel_by(&ChannelKey::NodeSpeed { node: model.nodes[node].name.clone() })?;
     let k0 = r.time.partition_point(|t| *t < t0).min(r.time.len().checked_sub(1)?);
     let w = speed.values[k0].abs();
     let period = if w > 0.0 { std::f64::consts::TAU / w } else { return None };
-    let torque = r.channel("engine torque")?;
+    let torque = r.channel_by(&ChannelKey::EngineTorque)?;
     let v: Vec<f64> =
         r.time.iter().zip(&torque.values).filter(|(t, _)| **t >= t0 - period && **t < t0).map(|(_, v)| *v).collect();
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
@@ -210,7 +210,7 @@ pub fn simplified_estimate(model: &Model, load: &IceLoad, run: Option<&Transient
     let q_td = run.and_then(|r| {
         r.peaks
             .iter()
-            .filter(|p| p.name == coupling.name || p.name.starts_with(&format!("{} T", coupling.name)))
+            .filter(|p| p.key.element() == Some(coupling.name.as_str()))
             .map(|p| p.response_torque)
             .reduce(f64::max)
     });
@@ -386,15 +386,16 @@ pub fn time_series_csv(r: &TransientResult) -> String {
     s
 }
 
+/// Channel `c` of run `r` over `window` (all of the run for `None`), scaled by `scale`, as a plot series.
 fn series(
     r: &TransientResult,
-    name: &str,
+    c: Option<&Channel>,
     label: &str,
     scale: f64,
     window: Option<[f64; 2]>,
     style: Style,
 ) -> Option<Series> {
-    let c = r.channel(name)?;
+    let c = c?;
     let pts: Vec<(f64, f64)> = r
         .time
         .iter()
@@ -455,8 +456,8 @@ fn mark_ice_window(r: &TransientResult, series: &mut Vec<Series>) {
 fn torque_series(r: &TransientResult, window: Option<[f64; 2]>) -> Vec<Series> {
     r.channels
         .iter()
-        .filter(|c| c.torque || c.name == "ice torque")
-        .filter_map(|c| series(r, &c.name, &c.name, 1e-3, window, Style::Line))
+        .filter(|c| c.torque || c.key == ChannelKey::IceTorque)
+        .filter_map(|c| series(r, Some(c), &c.name, 1e-3, window, Style::Line))
         .collect()
 }
 
@@ -497,7 +498,7 @@ pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, Pl
     let mut twist = Vec::new();
     for (e, h) in &model.physical_couplings() {
         let name = &model.elements[*e].name;
-        twist.extend(series(r, &format!("{name} twist"), &format!("{name} twist φ"), 1e3, None, Style::Line));
+        twist.extend(series(r, r.twist(name), &format!("{name} twist φ"), 1e3, None, Style::Line));
         // +φ_lim and −φ_lim as one dashed path; its joining segment lies on the plot's right edge
         let lim = h.max_twist * 1e3;
         twist.push(Series {
@@ -513,14 +514,15 @@ pub fn motion_svgs(model: &Model, r: &TransientResult) -> Result<Vec<String>, Pl
     }
     let rpm = 60.0 / (2.0 * std::f64::consts::PI);
     // the engine's and the propeller's nodes, and the governor's set-point (other nodes follow them closely)
-    let mut names: Vec<String> = [model.engine.as_ref().map(|e| e.node), model.propeller.as_ref().map(|p| p.node)]
+    let mut keys: Vec<ChannelKey> = [model.engine.as_ref().map(|e| e.node), model.propeller.as_ref().map(|p| p.node)]
         .into_iter()
         .flatten()
-        .map(|n| format!("{} speed", model.nodes[n].name))
+        .map(|n| ChannelKey::NodeSpeed { node: model.nodes[n].name.clone() })
         .collect();
-    names.dedup();
-    names.push("engine speed set-point".into());
-    let mut speeds: Vec<Series> = names.iter().filter_map(|n| series(r, n, n, rpm, None, Style::Line)).collect();
+    keys.dedup();
+    keys.push(ChannelKey::EngineSetpoint);
+    let mut speeds: Vec<Series> =
+        keys.iter().filter_map(|k| series(r, r.channel_by(k), &k.to_string(), rpm, None, Style::Line)).collect();
     if !speeds.is_empty() {
         mark_ice_window(r, &mut speeds);
         out.push(line_chart("Speeds", "time [s]", "speed [rpm]", &speeds, false)?);
@@ -604,7 +606,11 @@ pub fn thesis_figures(
         .find(|e| matches!(e.kind, ElementKind::CatalogueCoupling(_)))
         .map_or("coupling", |e| e.name.as_str());
     let shaft = m.elements.iter().find(|e| matches!(e.kind, ElementKind::DistributedShaft(_))).map(|e| e.name.clone());
-    let prop_torque = shaft.as_ref().map_or("coupling".to_string(), |s| format!("{s}.to"));
+    let prop_torque = shaft.as_ref().map_or(ChannelKey::lumped_torque(coupling), |s| ChannelKey::Torque {
+        element: s.clone(),
+        output: format!("{s}.to"),
+    });
+    let quantity = |quantity| ChannelKey::Coupling { element: coupling.to_string(), quantity };
     let [t0, t1] = hyd.ice_window.unwrap_or([0.0, hyd.time.last().copied().unwrap_or(1.0)]);
     let full = Some([t0 - 0.5, t1]);
     let seq_end = hyd.ice_end.unwrap_or(t1);
@@ -622,17 +628,17 @@ pub fn thesis_figures(
             title,
             "torque [kN·m]",
             vec![
-                series(hyd, &prop_torque, "T_prop coupling-M", 1e-3, w, Style::Line),
-                series(lin, &prop_torque, "T_prop coupling-ref", 1e-3, w, Style::Dashed),
-                series(hyd, "ice torque", "T_ice", -1e-3, w, Style::Line),
+                series(hyd, hyd.channel_by(&prop_torque), "T_prop coupling-M", 1e-3, w, Style::Line),
+                series(lin, lin.channel_by(&prop_torque), "T_prop coupling-ref", 1e-3, w, Style::Dashed),
+                series(hyd, hyd.channel_by(&ChannelKey::IceTorque), "T_ice", -1e-3, w, Style::Line),
             ],
         )?);
     }
     // 5.6 / 5.12 coupling twist with φ_lim
     let lim = m.physical_coupling().map_or(0.07, |(_, h)| h.max_twist);
     let mut tw = vec![
-        series(hyd, &format!("{coupling} twist"), "φ coupling-M", 1.0, full, Style::Line),
-        series(lin, &format!("{coupling} twist"), "φ coupling-ref", 1.0, full, Style::Dashed),
+        series(hyd, hyd.twist(coupling), "φ coupling-M", 1.0, full, Style::Line),
+        series(lin, lin.twist(coupling), "φ coupling-ref", 1.0, full, Style::Dashed),
     ];
     tw.push(Some(Series { label: "φ_lim".into(), points: vec![(t0 - 0.5, lim), (t1, lim)], style: Style::Dashed }));
     out.push(mk("Coupling twist", "twist [rad]", tw)?);
@@ -644,7 +650,7 @@ pub fn thesis_figures(
             vec![
                 series(
                     hyd,
-                    &format!("{coupling} T1 (engine side)"),
+                    hyd.channel_by(&quantity(CouplingQuantity::InnerTorque)),
                     "T1 coupling-M (engine side)",
                     1e-3,
                     w,
@@ -652,13 +658,20 @@ pub fn thesis_figures(
                 ),
                 series(
                     hyd,
-                    &format!("{coupling} T2 (propeller side)"),
+                    hyd.channel_by(&quantity(CouplingQuantity::OuterTorque)),
                     "T2 coupling-M (propeller side)",
                     1e-3,
                     w,
                     Style::Line,
                 ),
-                series(lin, coupling, "T_c coupling-ref", 1e-3, w, Style::Dashed),
+                series(
+                    lin,
+                    lin.channel_by(&ChannelKey::lumped_torque(coupling)),
+                    "T_c coupling-ref",
+                    1e-3,
+                    w,
+                    Style::Dashed,
+                ),
             ],
         )?);
     }
@@ -666,15 +679,15 @@ pub fn thesis_figures(
     out.push(mk(
         "Coupling twist, first impacts",
         "twist [rad]",
-        vec![series(hyd, &format!("{coupling} twist"), "φ coupling-M", 1.0, first4, Style::Line)],
+        vec![series(hyd, hyd.twist(coupling), "φ coupling-M", 1.0, first4, Style::Line)],
     )?);
     if let Some(s) = &shaft {
         out.push(mk(
             "Shaft twist",
             "twist [rad]",
             vec![
-                series(hyd, &format!("{s} twist"), "φ_shaft coupling-M", 1.0, first4, Style::Line),
-                series(lin, &format!("{s} twist"), "φ_shaft coupling-ref", 1.0, first4, Style::Dashed),
+                series(hyd, hyd.twist(s), "φ_shaft coupling-M", 1.0, first4, Style::Line),
+                series(lin, lin.twist(s), "φ_shaft coupling-ref", 1.0, first4, Style::Dashed),
             ],
         )?);
     }
@@ -682,19 +695,26 @@ pub fn thesis_figures(
     out.push(mk(
         "Slit flow",
         "flow [L/s]",
-        vec![series(hyd, &format!("{coupling} slit flow"), "Q_slit", 1e3, full, Style::Line)],
+        vec![series(hyd, hyd.channel_by(&quantity(CouplingQuantity::SlitFlow)), "Q_slit", 1e3, full, Style::Line)],
     )?);
     out.push(mk(
         "Pressure difference",
         "p_A − p_B [bar]",
-        vec![series(hyd, &format!("{coupling} p_A − p_B"), "Δp", 1e-5, full, Style::Line)],
+        vec![series(
+            hyd,
+            hyd.channel_by(&quantity(CouplingQuantity::PressureDifference)),
+            "Δp",
+            1e-5,
+            full,
+            Style::Line,
+        )],
     )?);
     out.push(mk(
         "Chamber volumes",
         "volume [cm³]",
         vec![
-            series(hyd, &format!("{coupling} V_A"), "V_A", 1e6, full, Style::Line),
-            series(hyd, &format!("{coupling} V_B"), "V_B", 1e6, full, Style::Line),
+            series(hyd, hyd.channel_by(&quantity(CouplingQuantity::VolumeA)), "V_A", 1e6, full, Style::Line),
+            series(hyd, hyd.channel_by(&quantity(CouplingQuantity::VolumeB)), "V_B", 1e6, full, Style::Line),
         ],
     )?);
     Ok(out)
@@ -765,9 +785,14 @@ pub fn comparison_svgs(r: &TransientResult, c: &LinearComparison) -> Result<Vec<
             &c.frequency_domain[o].iter().map(|v| v / 1e3).collect::<Vec<_>>(),
             Style::Dashed,
         ));
-        if let Some(nl) =
-            series(r, name, "nonlinear", 1e-3, Some([t0, t0 + c.time.last().copied().unwrap_or(0.0)]), Style::Line)
-        {
+        if let Some(nl) = series(
+            r,
+            r.channel(name),
+            "nonlinear",
+            1e-3,
+            Some([t0, t0 + c.time.last().copied().unwrap_or(0.0)]),
+            Style::Line,
+        ) {
             s.insert(0, nl);
         }
         svgs.push(line_chart(&format!("{name}: linear versus nonlinear"), "time [s]", "torque [kN·m]", &s, false)?);
@@ -775,13 +800,13 @@ pub fn comparison_svgs(r: &TransientResult, c: &LinearComparison) -> Result<Vec<
     Ok(svgs)
 }
 
-/// The classic run's name for a physical run's torque channel `name`: the same name where the classic run has
-/// it, else the coupling's one torque where the physical run has its engine-side T1 and propeller-side T2.
-fn classic_name<'a>(classic: &TransientResult, name: &'a str) -> &'a str {
-    if classic.channel(name).is_some() {
-        return name;
+/// The classic run's channel for a physical run's torque channel `key`: the same channel where the classic run
+/// has it, else the coupling's one torque where the physical run has its engine-side T1 and propeller-side T2.
+fn classic_key(classic: &TransientResult, key: &ChannelKey) -> ChannelKey {
+    match key {
+        ChannelKey::Coupling { element, .. } if classic.channel_by(key).is_none() => ChannelKey::lumped_torque(element),
+        _ => key.clone(),
     }
-    name.strip_suffix(" T1 (engine side)").or_else(|| name.strip_suffix(" T2 (propeller side)")).unwrap_or(name)
 }
 
 /// Each physical-run peak with the classic run's peak of the same element and the relative change of Q_r,
@@ -791,7 +816,8 @@ fn q_r_changes<'a>(
     classic: &'a TransientResult,
 ) -> impl Iterator<Item = (&'a PeakRow, &'a PeakRow, Option<f64>)> {
     physical.peaks.iter().filter_map(move |p| {
-        let k = classic.peaks.iter().find(|k| k.name == classic_name(classic, &p.name))?;
+        let key = classic_key(classic, &p.key);
+        let k = classic.peaks.iter().find(|k| k.key == key)?;
         let change = (p.response_torque > 0.0).then(|| (k.response_torque - p.response_torque) / p.response_torque);
         Some((p, k, change))
     })
@@ -838,18 +864,21 @@ pub fn classic_table(physical: &TransientResult, classic: &TransientResult) -> T
 /// The propeller-side coupling torque (or, without a physical coupling's T2 channel, the first torque channel)
 /// with the physical and with the classic coupling through the ice sequence [kN·m].
 pub fn classic_svg(physical: &TransientResult, classic: &TransientResult) -> PlotResult {
-    let name = physical
+    let Some(channel) = physical
         .channels
         .iter()
-        .find(|c| c.name.ends_with("T2 (propeller side)"))
+        .find(|c| matches!(c.key, ChannelKey::Coupling { quantity: CouplingQuantity::OuterTorque, .. }))
         .or_else(|| physical.channels.iter().find(|c| c.torque))
-        .map_or(String::new(), |c| c.name.clone());
+    else {
+        return line_chart(": physical versus classic linear coupling", "time [s]", "torque [kN·m]", &[], false);
+    };
+    let name = &channel.name;
     let window = physical.ice_window.map(|[a, b]| [a - 0.5, b + 1.0]);
     let s: Vec<Series> = [
-        series(physical, &name, &format!("physical ({})", physical.coupling), 1e-3, window, Style::Line),
+        series(physical, Some(channel), &format!("physical ({})", physical.coupling), 1e-3, window, Style::Line),
         series(
             classic,
-            classic_name(classic, &name),
+            classic.channel_by(&classic_key(classic, &channel.key)),
             &format!("classic ({})", classic.coupling),
             1e-3,
             window,

@@ -1,10 +1,13 @@
-//! The drive train in the time domain: the assembled linear elements, the hydraulic coupling's cells, the
-//! engine with its governor, the propeller law and the ice torque, as one ODE for the built-in solver.
+//! The drive train in the time domain: the assembled linear elements, the nonlinear elements with states of
+//! their own (the hydraulic couplings' cells), and the loads at the nodes (the engine with its governor, the
+//! harmonic excitations, the propeller law with the ice), as one ODE for the built-in solver.
 //!
-//! Physical states: x = [q, v, cells…, I, energy integrals] — q the assembly's DOFs (node angles, shaft modal
-//! coordinates), v their rates, per modelled coupling cell [η, η̇, ζ_A, ζ_B] (module [`crate::coupling::hydraulic::rig`]'s
-//! compressed volumes), the governor's integrator I, and seven energy integrals (engine work, propeller-law
-//! work, ice work, linear damping, slit, spring modal damping and limiter damping).
+//! Physical states: x = [q, v, element states…, load states…, energy integrals] — q the assembly's DOFs (node
+//! angles, shaft modal coordinates), v their rates, per hydraulic coupling and modelled cell [η, η̇, ζ_A, ζ_B]
+//! (module [`crate::coupling::hydraulic::rig`]'s compressed volumes), the governor's integrator I, and seven
+//! energy integrals (engine work, propeller-law work, ice work, linear damping, slit, spring modal damping and
+//! limiter damping). The right-hand side is a loop: the assembly's K·q and C·v, then every load, then every
+//! nonlinear element, each adding its torques to the node rows and its power to the energy integrals.
 //!
 //! The whole train rotates by hundreds of radians while its twists are milliradians, so the solver does not
 //! integrate the absolute angles: every rotating coordinate is written relative to the rigid rotation of a
@@ -18,6 +21,7 @@ use crate::engine::Engine;
 use crate::ice::IceSequence;
 use crate::la::Pattern;
 use crate::solver::{EventDirection, EventSpec, OdeSystem, Rhs};
+use std::ops::Range;
 
 /// Number of energy integrals.
 pub const N_ENERGY: usize = 7;
@@ -26,9 +30,35 @@ pub const N_ENERGY: usize = 7;
 pub const ENERGY_NAMES: [&str; N_ENERGY] =
     ["engine work", "propeller law", "ice", "linear damping", "slit", "spring modal damping", "limiter damping"];
 
+/// Index of each energy integral in [`ENERGY_NAMES`] (the power a part adds to it).
+mod energy {
+    pub const ENGINE: usize = 0;
+    pub const PROPELLER_LAW: usize = 1;
+    pub const ICE: usize = 2;
+    pub const LINEAR_DAMPING: usize = 3;
+    pub const SLIT: usize = 4;
+    pub const SPRING_MODAL: usize = 5;
+    pub const LIMITER: usize = 6;
+}
+
 pub use crate::coupling::hydraulic::element::Contact;
 
-/// The hydraulic coupling inside the train: the shared element and where its members are.
+/// A hydraulic coupling to place between two nodes of the train.
+#[derive(Debug, Clone)]
+pub struct HydraulicPlacement {
+    /// Element name.
+    pub name: String,
+    /// Node of the inner member (engine side).
+    pub inner_node: usize,
+    /// Node of the outer member.
+    pub outer_node: usize,
+    /// The physical model.
+    pub model: HydraulicCoupling,
+    /// Cells modelled explicitly (the rest follow the first).
+    pub modelled_cells: usize,
+}
+
+/// A hydraulic coupling inside the train: the shared element and where its members are.
 #[derive(Debug, Clone)]
 pub struct CouplingPart {
     /// Element name.
@@ -39,6 +69,8 @@ pub struct CouplingPart {
     pub inner: (usize, f64),
     /// Outer member: (dof, scale).
     pub outer: (usize, f64),
+    /// Its states in the train's state vector.
+    pub states: Range<usize>,
 }
 
 impl CouplingPart {
@@ -51,6 +83,45 @@ impl CouplingPart {
     fn rates(&self, x: &[f64], nd: usize) -> [f64; 2] {
         [x[nd + self.inner.0] * self.inner.1, x[nd + self.outer.0] * self.outer.1]
     }
+
+    /// Twist θ1 − θ2 \[rad\] of a physical state.
+    pub fn twist(&self, x: &[f64]) -> f64 {
+        let [a, b] = self.angles(x);
+        a - b
+    }
+
+    /// Chamber state of modelled cell `k` for a physical state.
+    pub fn chamber(&mut self, x: &[f64], k: usize) -> ChamberState {
+        let theta = self.angles(x);
+        self.element.chamber(theta, &x[self.states.clone()], k)
+    }
+
+    /// The torques on the members (whole coupling) for a physical state with `nd` DOFs: T1 transmitted from
+    /// the inner member into the coupling, T2 delivered by the coupling to the outer member, and the limiter
+    /// torque on the inner member.
+    pub fn torques(&mut self, x: &[f64], nd: usize) -> CouplingTorques {
+        let theta = self.angles(x);
+        let [f1, f2] = self.element.member_forces(theta, &x[self.states.clone()]);
+        let r = self.rates(x, nd);
+        let lim = self.element.limiter_torque(theta[0] - theta[1], r[0] - r[1]);
+        // forces on the members: inner f1 + lim, outer f2 − lim
+        CouplingTorques { inner: -(f1 + lim), outer: f2 - lim, limiter: lim }
+    }
+
+    /// Its rates and member torques into `out` (D·ẋ = f), its dissipated powers into `power`.
+    fn add_rhs(&mut self, x: &[f64], nd: usize, out: &mut [f64], power: &mut [f64; N_ENERGY]) {
+        let (theta, rates) = (self.angles(x), self.rates(x, nd));
+        let balance = OilBalance::Explicit { member_rates: rates };
+        let s = self.states.clone();
+        let loads = self.element.rates(theta, balance, &x[s.clone()], &mut out[s]);
+        let lim = self.element.limiter_torque(theta[0] - theta[1], rates[0] - rates[1]);
+        let ((di, si), (do_, so)) = (self.inner, self.outer);
+        out[nd + di] += si * (loads.inner + lim);
+        out[nd + do_] += so * (loads.outer - lim);
+        power[energy::SLIT] += loads.slit_power;
+        power[energy::SPRING_MODAL] += loads.modal_power;
+        power[energy::LIMITER] += self.element.limiter_power(rates[0] - rates[1]);
+    }
 }
 
 /// The hydraulic coupling's torques on its members (whole coupling) [N·m].
@@ -62,6 +133,30 @@ pub struct CouplingTorques {
     pub outer: f64,
     /// The limiter's torque on the inner member (spring and damper in contact) [N·m].
     pub limiter: f64,
+}
+
+/// The engine at its node: the governor (one integrator state) or, with the governor off, a constant torque.
+#[derive(Debug, Clone)]
+pub struct EngineLoad {
+    /// The engine (governor gains, torque limit, speed schedule).
+    pub engine: Engine,
+    /// (dof, scale) of the engine node.
+    pub dof: (usize, f64),
+    /// With the governor off: the constant torque it delivers [N·m].
+    pub fixed_torque: Option<f64>,
+    /// Index of the governor's integrator I in the train's state vector.
+    pub state: usize,
+}
+
+impl EngineLoad {
+    /// Engine torque [N·m] and the integrator's rate [N·m/s] for a physical state with `nd` DOFs at t \[s\].
+    pub fn torque(&self, t: f64, x: &[f64], nd: usize) -> (f64, f64) {
+        if let Some(tq) = self.fixed_torque {
+            return (tq, 0.0);
+        }
+        let w = x[nd + self.dof.0] * self.dof.1;
+        self.engine.governor(t, w, x[self.state])
+    }
 }
 
 /// The propeller's load.
@@ -79,6 +174,25 @@ pub struct PropellerPart {
     pub next_breakpoint: Option<f64>,
 }
 
+impl PropellerPart {
+    /// Propeller angle \[rad\] of a physical state.
+    pub fn angle(&self, x: &[f64]) -> f64 {
+        x[self.dof.0] * self.dof.1
+    }
+
+    /// Propeller law torque (absorbed, positive) and ice torque on the propeller (≤ 0) [N·m] for a physical
+    /// state with `nd` DOFs.
+    pub fn torques(&self, x: &[f64], nd: usize) -> (f64, f64) {
+        let (th, w) = (self.angle(x), x[nd + self.dof.0] * self.dof.1);
+        let law = crate::propeller::law_torque(self.law, w);
+        let ice = match (&self.ice, self.ice_started) {
+            (Some(seq), true) => seq.torque_at_propeller_angle(th),
+            _ => 0.0,
+        };
+        (law, ice)
+    }
+}
+
 /// One harmonic excitation torque A·cos(order·θ + φ) at a node.
 #[derive(Debug, Clone, Copy)]
 pub struct Harmonic {
@@ -92,25 +206,84 @@ pub struct Harmonic {
     pub phase: f64,
 }
 
+/// An external torque at a node of the train.
+#[derive(Debug, Clone)]
+pub enum Load {
+    /// The engine and its governor.
+    Engine(EngineLoad),
+    /// A harmonic excitation (engine orders).
+    Harmonic(Harmonic),
+    /// The propeller law and the ice.
+    Propeller(PropellerPart),
+}
+
+impl Load {
+    /// Number of states of its own (the governor's integrator).
+    fn n_states(&self) -> usize {
+        usize::from(matches!(self, Load::Engine(_)))
+    }
+
+    /// Its torque into the node rows of `out` (D·ẋ = f), its own states' rates, and its power into `power`.
+    fn add_rhs(&self, t: f64, x: &[f64], nd: usize, out: &mut [f64], power: &mut [f64; N_ENERGY]) {
+        match self {
+            Load::Engine(e) => {
+                let (tq, rate) = e.torque(t, x, nd);
+                let (d, s) = e.dof;
+                out[nd + d] += s * tq;
+                power[energy::ENGINE] += tq * x[nd + d] * s;
+                out[e.state] = rate;
+            }
+            Load::Harmonic(h) => {
+                let (d, s) = h.dof;
+                let tq = h.amplitude * (h.order * (x[d] * s) + h.phase).cos();
+                out[nd + d] += s * tq;
+                power[energy::ENGINE] += tq * x[nd + d] * s;
+            }
+            Load::Propeller(p) => {
+                let (law, ice) = p.torques(x, nd);
+                let (d, s) = p.dof;
+                out[nd + d] += s * (ice - law);
+                let w = x[nd + d] * s;
+                power[energy::PROPELLER_LAW] += law * w;
+                power[energy::ICE] += -ice * w;
+            }
+        }
+    }
+}
+
+/// What a state event of the drive train means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrainEvent {
+    /// The twist of hydraulic coupling `coupling` (an index into [`DriveTrain::couplings`]) crossed +φ_lim
+    /// (`event` 0) or −φ_lim (1): its limiter makes or leaves contact, see [`Contact::after_event`].
+    Limiter {
+        /// Index of the coupling.
+        coupling: usize,
+        /// 0 or 1, as [`HydraulicElement::limiter_events`].
+        event: usize,
+    },
+    /// The propeller reached the next breakpoint of the ice sequence.
+    IceBreakpoint,
+    /// A step of the engine's speed schedule.
+    Schedule,
+}
+
 /// The drive train ODE.
+#[derive(Debug, Clone)]
 pub struct DriveTrain {
-    /// The linear assembly (without the hydraulic coupling).
+    /// The linear assembly (without the hydraulic couplings and the propeller law).
     pub asm: Assembly,
     k: Vec<f64>,
     c: Vec<f64>,
     mdiag: Vec<f64>,
     /// DOF count.
     pub nd: usize,
-    /// Hydraulic coupling, if any.
-    pub coupling: Option<CouplingPart>,
-    /// Engine, if any: (engine, (dof, scale)).
-    pub engine: Option<(Engine, (usize, f64))>,
-    /// Propeller, if any.
-    pub propeller: Option<PropellerPart>,
-    /// Harmonic excitations (time domain).
-    pub harmonics: Vec<Harmonic>,
-    /// With the governor off: the engine's constant torque [N·m].
-    pub fixed_engine_torque: Option<f64>,
+    /// The nonlinear elements with states of their own: the hydraulic couplings.
+    pub couplings: Vec<CouplingPart>,
+    /// The loads at the nodes, in the order their torques are added.
+    pub loads: Vec<Load>,
+    /// First energy integral.
+    i_energy: usize,
     /// Rigid-frame ratios ρ per physical state (0 for non-rotating states), and the reference indices.
     rho: Vec<f64>,
     ref_pos: usize,
@@ -127,34 +300,42 @@ pub struct DriveTrain {
 }
 
 impl DriveTrain {
-    /// Build the ODE. `coupling`: the hydraulic element (name, inner and outer node indices, model).
-    pub fn new(
-        asm: Assembly,
-        coupling: Option<(String, usize, usize, HydraulicCoupling, usize)>,
-        engine: Option<Engine>,
-        propeller: Option<PropellerPart>,
-        harmonics: Vec<Harmonic>,
-    ) -> DriveTrain {
+    /// Build the ODE: the assembly `asm` (without the hydraulic couplings), the hydraulic couplings placed
+    /// between its nodes, and the loads. The engine's governor state is allocated here (its
+    /// [`EngineLoad::state`] is overwritten).
+    pub fn new(asm: Assembly, couplings: Vec<HydraulicPlacement>, mut loads: Vec<Load>) -> DriveTrain {
         let nd = asm.n();
         let (k, c) = asm.stiffness_damping(0.0, 0.0);
         let pattern: &Pattern = &asm.pattern;
-        let mut mdiag = vec![0.0; nd];
-        for d in 0..nd {
-            mdiag[d] = asm.mass()[pattern.position(d, d).expect("diagonal")];
+        let mdiag: Vec<f64> = (0..nd).map(|d| asm.mass()[pattern.position(d, d).expect("diagonal")]).collect();
+        // states: [q, v], the elements' states, the loads' states, the energy integrals
+        let mut next = 2 * nd;
+        let couplings: Vec<CouplingPart> = couplings
+            .into_iter()
+            .map(|p| {
+                let element = HydraulicElement::new(&p.model, p.modelled_cells);
+                let states = next..next + element.n_states();
+                next = states.end;
+                CouplingPart {
+                    name: p.name,
+                    element,
+                    inner: asm.node_dof(p.inner_node),
+                    outer: asm.node_dof(p.outer_node),
+                    states,
+                }
+            })
+            .collect();
+        for load in &mut loads {
+            if let Load::Engine(e) = load {
+                e.state = next;
+            }
+            next += load.n_states();
         }
-        let coupling = coupling.map(|(name, a, b, model, modelled)| CouplingPart {
-            name,
-            element: HydraulicElement::new(&model, modelled),
-            inner: asm.node_dof(a),
-            outer: asm.node_dof(b),
-        });
-        let engine = engine.map(|e| {
-            let dof = asm.node_dof(e.node);
-            (e, dof)
-        });
         let mut time_events: Vec<f64> = Vec::new();
-        if let Some((e, _)) = &engine {
-            time_events.extend(e.schedule.breakpoints().into_iter().filter(|&t| t > 0.0));
+        for load in &loads {
+            if let Load::Engine(e) = load {
+                time_events.extend(e.engine.schedule.breakpoints().into_iter().filter(|&t| t > 0.0));
+            }
         }
         time_events.sort_by(f64::total_cmp);
         let mut sys = DriveTrain {
@@ -162,11 +343,9 @@ impl DriveTrain {
             k,
             c,
             mdiag,
-            coupling,
-            engine,
-            propeller,
-            harmonics,
-            fixed_engine_torque: None,
+            couplings,
+            loads,
+            i_energy: next,
             rho: Vec::new(),
             ref_pos: 0,
             ref_vel: nd,
@@ -187,27 +366,27 @@ impl DriveTrain {
 
     /// Number of states.
     pub fn n(&self) -> usize {
-        self.i_governor() + usize::from(self.engine.is_some()) + N_ENERGY
+        self.i_energy + N_ENERGY
     }
 
-    /// First state of the coupling element.
-    pub fn i_element(&self) -> usize {
-        2 * self.nd
-    }
-
-    /// First state of modelled cell k.
-    pub fn i_cell(&self, k: usize) -> usize {
-        self.i_element() + self.coupling.as_ref().map_or(0, |c| c.element.eta(k))
-    }
-
-    /// Governor integrator index (== first energy index without an engine).
-    pub fn i_governor(&self) -> usize {
-        self.i_element() + self.coupling.as_ref().map_or(0, |c| c.element.n_states())
-    }
-
-    /// First energy integral index.
+    /// First energy integral index (the integrals are in the order of [`ENERGY_NAMES`]).
     pub fn i_energy(&self) -> usize {
-        self.i_governor() + usize::from(self.engine.is_some())
+        self.i_energy
+    }
+
+    /// The engine, if any.
+    pub fn engine(&self) -> Option<&EngineLoad> {
+        self.loads.iter().find_map(|l| if let Load::Engine(e) = l { Some(e) } else { None })
+    }
+
+    /// The propeller, if any.
+    pub fn propeller(&self) -> Option<&PropellerPart> {
+        self.loads.iter().find_map(|l| if let Load::Propeller(p) = l { Some(p) } else { None })
+    }
+
+    /// The propeller, if any, to arm or advance its ice sequence.
+    pub fn propeller_mut(&mut self) -> Option<&mut PropellerPart> {
+        self.loads.iter_mut().find_map(|l| if let Load::Propeller(p) = l { Some(p) } else { None })
     }
 
     /// The rigid-body rotation of every DOF relative to the reference DOF.
@@ -241,11 +420,11 @@ impl DriveTrain {
         if self.asm.rigid_modes == 0 {
             rho.iter_mut().for_each(|r| *r = 0.0);
         }
-        if let Some(c) = &self.coupling {
+        for c in &self.couplings {
             let (db, sb) = c.outer;
             let rb = rho[db] * sb;
             for (i, e) in c.element.rigid_rotation().into_iter().enumerate() {
-                rho[2 * nd + i] = e * rb;
+                rho[c.states.start + i] = e * rb;
             }
         }
         self.ref_pos = ref_dof;
@@ -262,32 +441,30 @@ impl DriveTrain {
 
     fn to_physical(&self, xt: &[f64], x: &mut [f64]) {
         let (qr, vr) = (xt[self.ref_pos], xt[self.ref_vel]);
-        let nd = self.nd;
         for i in 0..xt.len() {
             x[i] = xt[i];
             if self.rho[i] != 0.0 && i != self.ref_pos && i != self.ref_vel {
-                let is_vel = (nd..2 * nd).contains(&i) || self.is_cell_velocity(i);
-                x[i] += self.rho[i] * if is_vel { vr } else { qr };
+                x[i] += self.rho[i] * if self.is_velocity(i) { vr } else { qr };
             }
         }
     }
 
-    fn is_cell_velocity(&self, i: usize) -> bool {
-        match &self.coupling {
-            Some(c) if i >= self.i_element() && i < self.i_governor() => c.element.is_modal_rate(i - self.i_element()),
-            _ => false,
+    /// Whether state `i` is a rate (follows the reference speed in the rigid frame) rather than an angle.
+    fn is_velocity(&self, i: usize) -> bool {
+        let nd = self.nd;
+        if (nd..2 * nd).contains(&i) {
+            return true;
         }
+        self.couplings.iter().any(|c| c.states.contains(&i) && c.element.is_modal_rate(i - c.states.start))
     }
 
     /// Solver state from a physical one.
     pub fn transformed(&self, x: &[f64]) -> Vec<f64> {
         let (qr, vr) = (x[self.ref_pos], x[self.ref_vel]);
-        let nd = self.nd;
         let mut xt = x.to_vec();
         for i in 0..x.len() {
             if self.rho[i] != 0.0 && i != self.ref_pos && i != self.ref_vel {
-                let is_vel = (nd..2 * nd).contains(&i) || self.is_cell_velocity(i);
-                xt[i] -= self.rho[i] * if is_vel { vr } else { qr };
+                xt[i] -= self.rho[i] * if self.is_velocity(i) { vr } else { qr };
             }
         }
         xt
@@ -298,58 +475,8 @@ impl DriveTrain {
         (x[dof.0] * dof.1, x[self.nd + dof.0] * dof.1)
     }
 
-    /// Chamber state of modelled cell `k` of the hydraulic coupling for a physical state.
-    pub fn chamber(&mut self, x: &[f64], k: usize) -> ChamberState {
-        let (i0, ig) = (self.i_element(), self.i_governor());
-        let c = self.coupling.as_mut().expect("coupling");
-        let theta = c.angles(x);
-        c.element.chamber(theta, &x[i0..ig], k)
-    }
-
-    /// Coupling torques (whole coupling) for a physical state: T1 transmitted from the inner member into the
-    /// coupling, T2 delivered by the coupling to the outer member, and the limiter torque on the inner member.
-    pub fn coupling_torques(&mut self, x: &[f64]) -> Option<CouplingTorques> {
-        let (i0, ig, nd) = (self.i_element(), self.i_governor(), self.nd);
-        let c = self.coupling.as_mut()?;
-        let theta = c.angles(x);
-        let [f1, f2] = c.element.member_forces(theta, &x[i0..ig]);
-        let r = c.rates(x, nd);
-        let lim = c.element.limiter_torque(theta[0] - theta[1], r[0] - r[1]);
-        // forces on the members: inner f1 + lim, outer f2 − lim
-        Some(CouplingTorques { inner: -(f1 + lim), outer: f2 - lim, limiter: lim })
-    }
-
-    /// Limiter torque on the inner member (spring and damper in contact) [N·m].
-    pub fn limiter_torque(&self, x: &[f64]) -> f64 {
-        let Some(c) = &self.coupling else { return 0.0 };
-        let (th, r) = (c.angles(x), c.rates(x, self.nd));
-        c.element.limiter_torque(th[0] - th[1], r[0] - r[1])
-    }
-
-    /// Engine torque (governor + harmonics at the engine node are separate): governor torque and integrator
-    /// rate for a physical state at t.
-    pub fn engine_torque(&self, t: f64, x: &[f64]) -> Option<(f64, f64)> {
-        let (e, dof) = self.engine.as_ref()?;
-        if let Some(tq) = self.fixed_engine_torque {
-            return Some((tq, 0.0));
-        }
-        let (_, w) = self.node_motion(x, *dof);
-        Some(e.governor(t, w, x[self.i_governor()]))
-    }
-
-    /// Propeller law torque (absorbed, positive) and ice torque on the propeller (≤ 0) [N·m].
-    pub fn propeller_torques(&self, x: &[f64]) -> (f64, f64) {
-        let Some(p) = &self.propeller else { return (0.0, 0.0) };
-        let (th, w) = self.node_motion(x, p.dof);
-        let law = crate::propeller::law_torque(p.law, w);
-        let ice = match (&p.ice, p.ice_started) {
-            (Some(seq), true) => seq.torque_at_propeller_angle(th),
-            _ => 0.0,
-        };
-        (law, ice)
-    }
-
-    /// Right-hand side in physical form: D·ẋ = f (D the diagonal mass matrix).
+    /// Right-hand side in physical form: D·ẋ = f (D the diagonal mass matrix): the assembly, then every load,
+    /// then every nonlinear element.
     pub fn rhs_physical(&mut self, t: f64, x: &[f64], out: &mut [f64]) {
         let nd = self.nd;
         let pattern = &self.asm.pattern;
@@ -361,61 +488,20 @@ impl DriveTrain {
         kq.iter_mut().chain(cv.iter_mut()).for_each(|y| *y = 0.0);
         pattern.mul_add(&self.k, q, &mut kq);
         pattern.mul_add(&self.c, v, &mut cv);
-        let mut lin_power = 0.0;
+        let mut power = [0.0; N_ENERGY];
         for d in 0..nd {
             out[nd + d] = -kq[d] - cv[d];
-            lin_power += v[d] * cv[d];
+            power[energy::LINEAR_DAMPING] += v[d] * cv[d];
         }
         (self.kq, self.cv) = (kq, cv);
-        let ie = self.i_energy();
-        // engine
-        let mut engine_power = 0.0;
-        if let Some((e_torque, rate)) = self.engine_torque(t, x) {
-            let (_, dof) = self.engine.as_ref().expect("engine");
-            let (d, s) = *dof;
-            out[nd + d] += s * e_torque;
-            engine_power += e_torque * x[nd + d] * s;
-            out[self.i_governor()] = rate;
+        for load in &self.loads {
+            load.add_rhs(t, x, nd, out, &mut power);
         }
-        for h in &self.harmonics {
-            let (d, s) = h.dof;
-            let th = x[d] * s;
-            let tq = h.amplitude * (h.order * th + h.phase).cos();
-            out[nd + d] += s * tq;
-            engine_power += tq * x[nd + d] * s;
+        for c in &mut self.couplings {
+            c.add_rhs(x, nd, out, &mut power);
         }
-        // propeller
-        let (law, ice) = self.propeller_torques(x);
-        let (mut law_power, mut ice_power) = (0.0, 0.0);
-        if let Some(p) = &self.propeller {
-            let (d, s) = p.dof;
-            out[nd + d] += s * (ice - law);
-            let w = x[nd + d] * s;
-            law_power = law * w;
-            ice_power = -ice * w;
-        }
-        // hydraulic coupling: the element's own states, and its loads on the members
-        let (mut slit_power, mut modal_power, mut lim_power) = (0.0, 0.0, 0.0);
-        let (i0, ig) = (self.i_element(), self.i_governor());
-        if let Some(c) = self.coupling.as_mut() {
-            let (theta, rates) = (c.angles(x), c.rates(x, nd));
-            let balance = OilBalance::Explicit { member_rates: rates };
-            let loads = c.element.rates(theta, balance, &x[i0..ig], &mut out[i0..ig]);
-            let lim = c.element.limiter_torque(theta[0] - theta[1], rates[0] - rates[1]);
-            let ((di, si), (do_, so)) = (c.inner, c.outer);
-            out[nd + di] += si * (loads.inner + lim);
-            out[nd + do_] += so * (loads.outer - lim);
-            slit_power = loads.slit_power;
-            modal_power = loads.modal_power;
-            lim_power = c.element.limiter_power(rates[0] - rates[1]);
-        }
-        out[ie] = engine_power;
-        out[ie + 1] = law_power;
-        out[ie + 2] = ice_power;
-        out[ie + 3] = lin_power;
-        out[ie + 4] = slit_power;
-        out[ie + 5] = modal_power;
-        out[ie + 6] = lim_power;
+        let ie = self.i_energy;
+        out[ie..ie + N_ENERGY].copy_from_slice(&power);
     }
 
     /// The solver's rates from physical forces f (D·ẋ = f): x̃' = R⁻¹·D⁻¹·f (f is overwritten by ẋ).
@@ -424,12 +510,10 @@ impl DriveTrain {
             f[i] /= self.mass_diagonal(i);
         }
         let (qr, vr) = (f[self.ref_pos], f[self.ref_vel]);
-        let nd = self.nd;
         for i in 0..f.len() {
             out[i] = f[i];
             if self.rho[i] != 0.0 && i != self.ref_pos && i != self.ref_vel {
-                let is_vel = (nd..2 * nd).contains(&i) || self.is_cell_velocity(i);
-                out[i] -= self.rho[i] * if is_vel { vr } else { qr };
+                out[i] -= self.rho[i] * if self.is_velocity(i) { vr } else { qr };
             }
         }
     }
@@ -445,9 +529,9 @@ impl DriveTrain {
         if (nd..2 * nd).contains(&i) {
             return self.mdiag[i - nd];
         }
-        match &self.coupling {
-            Some(c) if i >= self.i_element() && i < self.i_governor() => c.element.mass_diagonal(i - self.i_element()),
-            _ => 1.0,
+        match self.couplings.iter().find(|c| c.states.contains(&i)) {
+            Some(c) => c.element.mass_diagonal(i - c.states.start),
+            None => 1.0,
         }
     }
 
@@ -460,12 +544,23 @@ impl DriveTrain {
         }
         // the assembly's strain energy: element by element from twists, the same K as `self.k` (built at ω = 0)
         e += self.asm.strain_energy(0.0, &x[..nd]);
-        let (i0, ig) = (self.i_element(), self.i_governor());
-        if let Some(c) = self.coupling.as_mut() {
+        for c in &mut self.couplings {
             let theta = c.angles(x);
-            e += c.element.stored_energy(theta, &x[i0..ig]);
+            e += c.element.stored_energy(theta, &x[c.states.clone()]);
         }
         e
+    }
+
+    /// What state event `index` means.
+    pub fn event(&self, index: usize) -> TrainEvent {
+        let limiters = 2 * self.couplings.len();
+        if index < limiters {
+            TrainEvent::Limiter { coupling: index / 2, event: index % 2 }
+        } else if index == limiters && self.propeller().is_some() {
+            TrainEvent::IceBreakpoint
+        } else {
+            TrainEvent::Schedule
+        }
     }
 }
 
@@ -486,34 +581,31 @@ impl Rhs for DriveTrain {
 }
 
 impl OdeSystem for DriveTrain {
+    /// Two limiter events per hydraulic coupling, the propeller's next ice breakpoint, the schedule's steps.
     fn n_events(&self) -> usize {
-        3 + self.time_events.len()
+        2 * self.couplings.len() + usize::from(self.propeller().is_some()) + self.time_events.len()
     }
 
     fn event_spec(&self, k: usize) -> EventSpec {
-        match &self.coupling {
-            Some(c) if k < 2 => c.element.limiter_event_spec(k),
+        match self.event(k) {
+            TrainEvent::Limiter { coupling, event } => self.couplings[coupling].element.limiter_event_spec(event),
             _ => EventSpec { direction: EventDirection::Rising, terminal: true },
         }
     }
 
     fn events(&mut self, t: f64, xt: &[f64], g: &mut [f64]) {
         let x = self.physical(xt);
-        g[0] = -1.0;
-        g[1] = -1.0;
-        if let Some(c) = &self.coupling {
-            let th = c.angles(&x);
-            g[..2].copy_from_slice(&c.element.limiter_events(th[0] - th[1]));
+        let mut k = 0;
+        for c in &self.couplings {
+            g[k..k + 2].copy_from_slice(&c.element.limiter_events(c.twist(&x)));
+            k += 2;
         }
-        g[2] = -1.0;
-        if let Some(p) = &self.propeller
-            && let Some(b) = p.next_breakpoint
-        {
-            let (th, _) = self.node_motion(&x, p.dof);
-            g[2] = th - b;
+        if let Some(p) = self.propeller() {
+            g[k] = p.next_breakpoint.map_or(-1.0, |b| p.angle(&x) - b);
+            k += 1;
         }
         for (i, &te) in self.time_events.iter().enumerate() {
-            g[3 + i] = t - te;
+            g[k + i] = t - te;
         }
     }
 }

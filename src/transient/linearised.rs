@@ -14,7 +14,7 @@
 //! (to below 1e-6 of its peak) before the window ends — the FFT's circular convolution is then the linear one;
 //! the remaining tail is reported. H(ω) = C(iωI − A)⁻¹B by the balanced eigen-decomposition of A.
 
-use super::{TransientOptions, TransientResult, build, channel_names, channel_values};
+use super::{ChannelKey, CouplingQuantity, TransientOptions, TransientResult, build, channels};
 use crate::error::{ComputeError, Error};
 use crate::la::dense::balance;
 use crate::model::Model;
@@ -34,8 +34,8 @@ pub struct Linearised {
     pub c: Mat<f64>,
     /// y₀ of the torque channels [N·m].
     pub y0: Vec<f64>,
-    /// Torque channel names.
-    pub names: Vec<String>,
+    /// The torque channels (C's rows).
+    pub keys: Vec<ChannelKey>,
     /// Propeller speed at the operating point [rad/s].
     pub omega0: f64,
     /// The ice torque u(t − t₀) [N·m].
@@ -48,13 +48,25 @@ pub struct Linearised {
 /// Where the explanation finds the figures of each mechanism in the nonlinear run.
 #[derive(Debug, Clone, Default)]
 pub struct Mechanisms {
-    /// Name of the propeller node's speed channel.
-    pub propeller_speed: Option<String>,
+    /// The propeller node's speed channel.
+    pub propeller_speed: Option<ChannelKey>,
     /// The engine's torque limit [N·m].
     pub engine_torque_limit: Option<f64>,
-    /// The physical coupling's name, its limiter angle φ_lim \[rad\], its catalogue C_Tstat [N·m/rad] and the
-    /// static stiffness of its springs alone (free oil) [N·m/rad].
-    pub coupling: Option<(String, f64, f64, f64)>,
+    /// The physical coupling's figures.
+    pub coupling: Option<CouplingFigures>,
+}
+
+/// The physical coupling's figures the explanation compares the run with.
+#[derive(Debug, Clone)]
+pub struct CouplingFigures {
+    /// Element name.
+    pub name: String,
+    /// Limiter angle φ_lim \[rad\].
+    pub limiter_angle: f64,
+    /// The catalogue's C_Tstat [N·m/rad].
+    pub static_stiffness: f64,
+    /// The static stiffness of its springs alone (free oil) [N·m/rad].
+    pub spring_stiffness: f64,
 }
 
 /// Linear responses to the ice torque, and the comparison.
@@ -89,9 +101,9 @@ pub fn linearise(model: &Model, opts: &TransientOptions, nonlinear: &TransientRe
     let t0 = nonlinear.ice_window.map_or(0.0, |w| w[0]);
     let lin_opts = TransientOptions { harmonics: false, ..opts.clone() };
     let mut dt = build(model, &lin_opts)?;
-    let p = dt.propeller.as_ref().ok_or_else(|| ComputeError::failed("linearisation", "no propeller"))?.clone();
+    let p = dt.propeller().ok_or_else(|| ComputeError::failed("linearisation", "no propeller"))?.clone();
     let seq = p.ice.ok_or_else(|| ComputeError::failed("linearisation", "no ice load"))?;
-    if let Some(pp) = dt.propeller.as_mut() {
+    if let Some(pp) = dt.propeller_mut() {
         pp.ice = None;
         pp.next_breakpoint = None;
     }
@@ -127,12 +139,13 @@ pub fn linearise(model: &Model, opts: &TransientOptions, nonlinear: &TransientRe
     dt.transformed_rate(&mut force, &mut b_all);
     let b: Vec<f64> = keep.iter().map(|&i| b_all[i]).collect();
     // outputs
-    let names_all = channel_names(&dt);
-    let torque_idx: Vec<usize> =
-        (0..names_all.len()).filter(|&k| names_all[k].2).filter(|&k| names_all[k].0 != "engine torque").collect();
+    let keys_all = channels::keys(&dt);
+    let torque_idx: Vec<usize> = (0..keys_all.len())
+        .filter(|&k| keys_all[k].is_element_torque() && keys_all[k] != ChannelKey::EngineTorque)
+        .collect();
     let y = |dt: &mut super::DriveTrain, xt: &[f64]| -> Vec<f64> {
         let x = dt.physical(xt);
-        let v = channel_values(dt, t0, &x);
+        let v = channels::values(dt, t0, &x);
         torque_idx.iter().map(|&k| v[k]).collect()
     };
     let y0 = y(&mut dt, &xt0);
@@ -154,15 +167,20 @@ pub fn linearise(model: &Model, opts: &TransientOptions, nonlinear: &TransientRe
         b,
         c,
         y0,
-        names: torque_idx.iter().map(|&k| names_all[k].0.clone()).collect(),
+        keys: torque_idx.iter().map(|&k| keys_all[k].clone()).collect(),
         omega0,
         ice: seq.with_start_angle(0.0),
         mechanisms: Mechanisms {
-            propeller_speed: model.propeller.as_ref().map(|p| format!("{} speed", model.nodes[p.node].name)),
+            propeller_speed: model
+                .propeller
+                .as_ref()
+                .map(|p| ChannelKey::NodeSpeed { node: model.nodes[p.node].name.clone() }),
             engine_torque_limit: model.engine.as_ref().map(|e| e.torque_limit),
-            coupling: model.physical_coupling().map(|(i, c)| {
-                let springs = crate::coupling::hydraulic::statics::free_oil_stiffness(c);
-                (model.elements[i].name.clone(), c.max_twist, c.catalogue.static_stiffness, springs)
+            coupling: model.physical_coupling().map(|(i, c)| CouplingFigures {
+                name: model.elements[i].name.clone(),
+                limiter_angle: c.max_twist,
+                static_stiffness: c.catalogue.static_stiffness,
+                spring_stiffness: crate::coupling::hydraulic::statics::free_oil_stiffness(c),
             }),
         },
     })
@@ -258,7 +276,7 @@ pub fn compare(
     while states.len() < steps_out {
         states.push(solver.x().to_vec());
     }
-    let nout = lin.names.len();
+    let nout = lin.keys.len();
     let mut time_domain = vec![vec![0.0; steps_out]; nout];
     for (k, s) in states.iter().enumerate() {
         for o in 0..nout {
@@ -271,8 +289,8 @@ pub fn compare(
     // peaks over the same window: nonlinear from its first contact
     let t0 = nonlinear.ice_window.map_or(0.0, |w| w[0]);
     let mut peaks = Vec::new();
-    for (o, name) in lin.names.iter().enumerate() {
-        let nl = nonlinear.channel(name).map_or((f64::NAN, f64::NAN), |c| {
+    for (o, key) in lin.keys.iter().enumerate() {
+        let nl = nonlinear.channel_by(key).map_or((f64::NAN, f64::NAN), |c| {
             let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
             for (t, v) in nonlinear.time.iter().zip(&c.values) {
                 if *t >= t0 && *t <= t0 + t_end {
@@ -287,7 +305,7 @@ pub fn compare(
     }
     let explanation = explain(lin, nonlinear, &peaks);
     Ok(LinearComparison {
-        names: lin.names.clone(),
+        names: lin.keys.iter().map(ChannelKey::to_string).collect(),
         time,
         time_domain,
         frequency_domain,
@@ -312,7 +330,7 @@ fn explain(lin: &Linearised, nonlinear: &TransientResult, peaks: &[[(f64, f64); 
     let mut out = Vec::new();
     let mut worst = (0.0f64, String::new(), 0.0f64);
     let mut td_fd: f64 = 0.0;
-    for (p, name) in peaks.iter().zip(&lin.names) {
+    for (p, key) in peaks.iter().zip(&lin.keys) {
         let [nl, td, fd] = *p;
         let range = (nl.0 - nl.1).abs().max(1.0);
         let d = ((td.0 - nl.0).abs().max((td.1 - nl.1).abs())) / range;
@@ -320,7 +338,7 @@ fn explain(lin: &Linearised, nonlinear: &TransientResult, peaks: &[[(f64, f64); 
         if d > worst.0 {
             let q_nl = nl.0.abs().max(nl.1.abs());
             let q_td = td.0.abs().max(td.1.abs());
-            worst = (d, name.clone(), (q_td - q_nl) / q_nl.max(1.0));
+            worst = (d, key.to_string(), (q_td - q_nl) / q_nl.max(1.0));
         }
     }
     out.push(format!(
@@ -336,7 +354,7 @@ fn explain(lin: &Linearised, nonlinear: &TransientResult, peaks: &[[(f64, f64); 
     let [t0, t1] = nonlinear.ice_window.unwrap_or([0.0, f64::INFINITY]);
     let m = &lin.mechanisms;
     // (1) the propeller slowing
-    if let Some((_, lo)) = m.propeller_speed.as_deref().and_then(|n| nonlinear.channel_range(n, t0, t1)) {
+    if let Some((_, lo)) = m.propeller_speed.as_ref().and_then(|k| nonlinear.channel_range(k, t0, t1)) {
         let drop = 1.0 - lo / lin.omega0;
         out.push(format!(
             "Why (1), the propeller slowing: under the ice its speed falls from {} to {} rpm ({:.2} %), so the ice sequence, which follows the propeller angle, stretches by as much and the propeller law's torque (∝ ω²) falls by up to {:.2} %; the linear models hold {} rpm.",
@@ -349,9 +367,11 @@ fn explain(lin: &Linearised, nonlinear: &TransientResult, peaks: &[[(f64, f64); 
     }
     // (2) the coupling
     match &m.coupling {
-        Some((name, lim, kstat, springs)) if nonlinear.coupling.starts_with("hydraulic") => {
-            let torque = nonlinear.channel_range(&format!("{name} T2 (propeller side)"), t0, t1);
-            let twist = nonlinear.channel_range(&format!("{name} twist"), t0, t1);
+        Some(cf) if nonlinear.coupling.starts_with("hydraulic") => {
+            let (lim, kstat, springs) = (&cf.limiter_angle, &cf.static_stiffness, &cf.spring_stiffness);
+            let key = |quantity| ChannelKey::Coupling { element: cf.name.clone(), quantity };
+            let torque = nonlinear.channel_range(&key(CouplingQuantity::OuterTorque), t0, t1);
+            let twist = nonlinear.channel_range(&key(CouplingQuantity::Twist), t0, t1);
             if let (Some((th, tl)), Some((ph, pl))) = (torque, twist) {
                 let k = if ph > pl { (th - tl) / (ph - pl) } else { f64::NAN };
                 out.push(format!(
@@ -391,7 +411,9 @@ fn explain(lin: &Linearised, nonlinear: &TransientResult, peaks: &[[(f64, f64); 
         ),
     }
     // (4) the governor
-    if let (Some(limit), Some((hi, lo))) = (m.engine_torque_limit, nonlinear.channel_range("engine torque", t0, t1)) {
+    if let (Some(limit), Some((hi, lo))) =
+        (m.engine_torque_limit, nonlinear.channel_range(&ChannelKey::EngineTorque, t0, t1))
+    {
         let off = (limit - lo) / limit;
         out.push(if off > 1e-3 {
             format!(
@@ -439,7 +461,7 @@ pub struct FrequencyDomain {
 /// up to a power of two.
 pub fn frequency_domain(lin: &Linearised, t_end: f64, dt_out: f64) -> Result<FrequencyDomain, Error> {
     let n = lin.b.len();
-    let nout = lin.names.len();
+    let nout = lin.keys.len();
     let steps_out = (t_end / dt_out).ceil() as usize + 1;
     let (ab, d) = balance(&lin.a);
     let eig = ab.eigen().map_err(|e| ComputeError::failed("linear frequency domain", format!("{e:?}")))?;

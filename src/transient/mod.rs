@@ -2,16 +2,21 @@
 //! rules' ice sequence driven by the simulated propeller angle, and the response of every element, with the
 //! coupling as the physical hydraulic model or as the classic linear one.
 
+pub mod channels;
 pub mod drive_train;
 pub mod linearised;
 pub mod settle;
 pub mod sweep;
 
-use crate::assembly::{Assembly, OutputKind};
+use crate::assembly::Assembly;
 use crate::error::{ComputeError, Error, InputError, StopReason};
 use crate::model::{ElementKind, End, Model};
 use crate::solver::{Radau5, Radau5Options, SolverStats, Stop, Tolerance};
-pub use drive_train::{Contact, DriveTrain, ENERGY_NAMES, Harmonic, N_ENERGY, PropellerPart};
+pub use channels::{ChannelKey, CouplingQuantity};
+pub use drive_train::{
+    Contact, DriveTrain, ENERGY_NAMES, EngineLoad, Harmonic, HydraulicPlacement, Load, N_ENERGY, PropellerPart,
+    TrainEvent,
+};
 pub use settle::Settling;
 use std::ops::ControlFlow;
 
@@ -152,7 +157,9 @@ impl Default for TransientOptions {
 /// A recorded channel.
 #[derive(Debug, Clone)]
 pub struct Channel {
-    /// Name (element or node, and what).
+    /// What it is.
+    pub key: ChannelKey,
+    /// Name (element or node, and what): the key's display text.
     pub name: String,
     /// Unit.
     pub unit: &'static str,
@@ -165,7 +172,9 @@ pub struct Channel {
 /// Peak torques of one element during the ice sequence.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeakRow {
-    /// Element (torque channel) name.
+    /// The torque channel.
+    pub key: ChannelKey,
+    /// Its name.
     pub name: String,
     /// Largest torque [N·m].
     pub max_torque: f64,
@@ -231,15 +240,31 @@ pub struct TransientResult {
 }
 
 impl TransientResult {
-    /// A channel by name.
+    /// A channel by name (as printed; see [`ChannelKey`]'s display).
     pub fn channel(&self, name: &str) -> Option<&Channel> {
         self.channels.iter().find(|c| c.name == name)
     }
 
+    /// A channel by key.
+    pub fn channel_by(&self, key: &ChannelKey) -> Option<&Channel> {
+        self.channels.iter().find(|c| c.key == *key)
+    }
+
+    /// The twist of element `element`, a linear element's or a hydraulic coupling's.
+    pub fn twist(&self, element: &str) -> Option<&Channel> {
+        self.channels.iter().find(|c| {
+            c.key.element() == Some(element)
+                && matches!(
+                    c.key,
+                    ChannelKey::Twist { .. } | ChannelKey::Coupling { quantity: CouplingQuantity::Twist, .. }
+                )
+        })
+    }
+
     /// (max, min) of a channel over the times t0 ≤ t ≤ t1 \[s\] (in the channel's unit); `None` when the channel
     /// does not exist or has no sample there.
-    pub fn channel_range(&self, name: &str, t0: f64, t1: f64) -> Option<(f64, f64)> {
-        let c = self.channel(name)?;
+    pub fn channel_range(&self, key: &ChannelKey, t0: f64, t1: f64) -> Option<(f64, f64)> {
+        let c = self.channel_by(key)?;
         let (hi, lo) = self
             .time
             .iter()
@@ -262,7 +287,7 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
         .into());
     }
     let mut m = model.clone();
-    let mut hydraulic = None;
+    let mut hydraulic = Vec::new();
     // the catalogue coupling becomes the physical model or the linear reference
     let cat: Vec<usize> =
         (0..m.elements.len()).filter(|&i| matches!(m.elements[i].kind, ElementKind::CatalogueCoupling(_))).collect();
@@ -287,7 +312,13 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
                         InputError::key(&model.source, "coupling", "a hydraulic coupling must join two nodes").into()
                     );
                 };
-                hydraulic = Some((m.elements[i].name.clone(), a, b, phys, opts.modelled_cells));
+                hydraulic.push(HydraulicPlacement {
+                    name: m.elements[i].name.clone(),
+                    inner_node: a,
+                    outer_node: b,
+                    model: phys,
+                    modelled_cells: opts.modelled_cells,
+                });
                 m.elements.remove(i);
             }
         }
@@ -328,18 +359,27 @@ pub fn build(model: &Model, opts: &TransientOptions) -> Result<DriveTrain, Error
         }
         None => None,
     };
-    let harmonics = if opts.harmonics {
-        m.excitations
-            .iter()
-            .map(|x| Harmonic { dof: asm.node_dof(x.node), order: x.order, amplitude: x.amplitude, phase: x.phase })
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let mut dt = DriveTrain::new(asm, hydraulic, engine, prop, harmonics);
-    if !opts.governor {
-        dt.fixed_engine_torque = Some(opts.engine_torque);
+    // the couplings in the model's order (collected from the last)
+    hydraulic.reverse();
+    // the loads in the order their torques are added: the engine, its harmonics, the propeller
+    let mut loads = Vec::new();
+    if let Some(engine) = engine {
+        let dof = asm.node_dof(engine.node);
+        let fixed_torque = (!opts.governor).then_some(opts.engine_torque);
+        loads.push(Load::Engine(EngineLoad { engine, dof, fixed_torque, state: 0 }));
     }
+    if opts.harmonics {
+        loads.extend(m.excitations.iter().map(|x| {
+            Load::Harmonic(Harmonic {
+                dof: asm.node_dof(x.node),
+                order: x.order,
+                amplitude: x.amplitude,
+                phase: x.phase,
+            })
+        }));
+    }
+    loads.extend(prop.map(Load::Propeller));
+    let mut dt = DriveTrain::new(asm, hydraulic, loads);
     dt.atol = tolerances(&dt);
     Ok(dt)
 }
@@ -354,9 +394,8 @@ fn tolerances(dt: &DriveTrain) -> Vec<f64> {
         a[d] = 1e-9;
         a[nd + d] = 1e-7;
     }
-    if let Some(c) = &dt.coupling {
-        let i0 = dt.i_element();
-        a[i0..i0 + c.element.n_states()].copy_from_slice(&c.element.absolute_tolerances());
+    for c in &dt.couplings {
+        a[c.states.clone()].copy_from_slice(&c.element.absolute_tolerances());
     }
     a
 }
@@ -365,121 +404,125 @@ fn compute(context: &str) -> impl Fn(crate::solver::SolverError) -> Error + '_ {
     move |e| ComputeError::solver(context, e).into()
 }
 
-/// Channels computed from a physical state.
-fn channel_values(dt: &mut DriveTrain, t: f64, x: &[f64]) -> Vec<f64> {
-    let nd = dt.nd;
-    let mut out = Vec::new();
-    let model = dt.asm.model.clone();
-    for (i, _) in model.nodes.iter().enumerate() {
-        let dof = dt.asm.node_dof(i);
-        out.push(x[nd + dof.0] * dof.1);
-    }
-    for o in dt.asm.outputs.clone() {
-        if matches!(o.kind, OutputKind::NodeAngle | OutputKind::NodeSpeed)
-            || (o.kind_is_shaft_end() && !o.name.contains('.'))
-        {
-            continue;
+/// How the run models its couplings, for the result's header.
+fn coupling_description(dt: &DriveTrain, choice: CouplingChoice) -> String {
+    match choice {
+        CouplingChoice::Hydraulic if dt.couplings.is_empty() => "linear elements only".to_string(),
+        CouplingChoice::Hydraulic => dt
+            .couplings
+            .iter()
+            .map(|c| {
+                format!(
+                    "hydraulic ({} cells, h = {:.2} mm, C_d·A = {:.4e} m²)",
+                    c.element.model.cells(),
+                    c.element.model.spring_height() * 1e3,
+                    c.element.model.orifice_area
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        CouplingChoice::Linear { reference_frequency } => {
+            format!("linear (C_Tstat, damping at {reference_frequency} rad/s)")
         }
-        out.push(o.time_value(&x[..nd], &x[nd..2 * nd]));
     }
-    // Element twists θ_from − θ_to (the physical coupling reports its own below).
-    for e in &model.elements {
-        if dt.coupling.as_ref().is_some_and(|c| c.name == e.name) {
-            continue;
-        }
-        let angle = |end: &End| match *end {
-            End::Node(i) => {
-                let dof = dt.asm.node_dof(i);
-                x[dof.0] * dof.1
-            }
-            End::Ground => 0.0,
-        };
-        out.push(angle(&e.from) - angle(&e.to));
-    }
-    if let Some(tq) = dt.coupling_torques(x) {
-        let ch = dt.chamber(x, 0);
-        let c = dt.coupling.as_ref().expect("coupling");
-        let phi = x[c.inner.0] * c.inner.1 - x[c.outer.0] * c.outer.1;
-        let n = c.element.model.cells as f64;
-        let [p_a, p_b] = ch.pressure;
-        let [v_a, v_b] = ch.volume;
-        out.extend([tq.inner, tq.outer, phi, p_a, p_b, ch.pressure_difference, n * ch.flow, v_a, v_b, tq.limiter]);
-        out.push(if c.element.contact == Contact::Free { 0.0 } else { 1.0 });
-    }
-    if let Some((tq, _)) = dt.engine_torque(t, x) {
-        out.push(tq);
-        out.push(dt.engine.as_ref().map_or(0.0, |(e, _)| e.schedule.setpoint(t)));
-    }
-    if dt.propeller.is_some() {
-        let (law, ice) = dt.propeller_torques(x);
-        out.push(law);
-        out.push(ice);
-    }
-    out
 }
 
-/// Channel names, units and torque flags, in the order of [`channel_values`].
-fn channel_names(dt: &DriveTrain) -> Vec<(String, &'static str, bool)> {
-    let mut out = Vec::new();
-    let model = &dt.asm.model;
-    for n in &model.nodes {
-        out.push((format!("{} speed", n.name), "rad/s", false));
-    }
-    for o in &dt.asm.outputs {
-        if matches!(o.kind, OutputKind::NodeAngle | OutputKind::NodeSpeed)
-            || (o.kind_is_shaft_end() && !o.name.contains('.'))
-        {
-            continue;
+/// What a run has passed so far: the ice sequence's first and last contact, the limiter's contacts, the end time.
+#[derive(Debug, Default)]
+struct Milestones {
+    /// The first ice contact \[s\].
+    ice_begin: Option<f64>,
+    /// The last ice contact \[s\].
+    ice_end: Option<f64>,
+    /// The physical state at the first contact.
+    state_at_ice: Option<Vec<f64>>,
+    /// The limiter's first contact \[s\].
+    first_contact: Option<f64>,
+    /// Whether a limiter was in contact during the ice window.
+    contact_in_ice: bool,
+    /// Whether a limiter was in contact at any time.
+    any_contact: bool,
+    /// The settling found when the ice began.
+    settling: Option<Settling>,
+}
+
+impl Milestones {
+    /// Act on state event `ev` of the drive train (its physical state `x`): switch a limiter's contact, advance
+    /// the ice sequence to its next breakpoint. Returns the run's end time once the last contact is known.
+    fn on_event(
+        &mut self,
+        dt: &mut DriveTrain,
+        index: usize,
+        t: f64,
+        x: &[f64],
+        waiter: Option<&mut settle::Waiter>,
+        after_ice: f64,
+    ) -> Option<f64> {
+        let in_contact = |dt: &DriveTrain| dt.couplings.iter().any(|c| c.element.contact != Contact::Free);
+        match dt.event(index) {
+            TrainEvent::Limiter { coupling, event } => {
+                let c = &mut dt.couplings[coupling].element;
+                c.contact = c.contact.after_event(event);
+                if c.contact != Contact::Free {
+                    self.any_contact = true;
+                    self.first_contact.get_or_insert(t);
+                    if self.ice_begin.is_some_and(|b| t >= b) && self.ice_end.is_none_or(|e| t <= e + after_ice) {
+                        self.contact_in_ice = true;
+                    }
+                }
+                None
+            }
+            TrainEvent::IceBreakpoint => {
+                let contact_now = in_contact(dt);
+                let p = dt.propeller_mut().expect("an ice breakpoint needs the propeller");
+                let seq = p.ice.as_ref().expect("a breakpoint is set only with an ice sequence");
+                let th = p.angle(x);
+                p.next_breakpoint = seq.next_breakpoint_after(th - seq.start_angle()).map(|b| b + seq.start_angle());
+                if self.ice_begin.is_none() {
+                    self.ice_begin = Some(t);
+                    self.state_at_ice = Some(x.to_vec());
+                    self.contact_in_ice |= contact_now;
+                    self.settling = waiter.and_then(|w| w.finish(t, th));
+                }
+                p.next_breakpoint.is_none().then(|| {
+                    self.ice_end = Some(t);
+                    t + after_ice
+                })
+            }
+            // schedule steps: the solver restarts on the discontinuity
+            TrainEvent::Schedule => None,
         }
-        out.push((o.name.clone(), "N·m", true));
     }
-    for e in &model.elements {
-        if dt.coupling.as_ref().is_some_and(|c| c.name == e.name) {
-            continue;
-        }
-        out.push((format!("{} twist", e.name), "rad", false));
-    }
-    if let Some(c) = &dt.coupling {
-        let n = &c.name;
-        out.push((format!("{n} T1 (engine side)"), "N·m", true));
-        out.push((format!("{n} T2 (propeller side)"), "N·m", true));
-        out.push((format!("{n} twist"), "rad", false));
-        out.push((format!("{n} p_A"), "Pa", false));
-        out.push((format!("{n} p_B"), "Pa", false));
-        out.push((format!("{n} p_A − p_B"), "Pa", false));
-        out.push((format!("{n} slit flow"), "m³/s", false));
-        out.push((format!("{n} V_A"), "m³", false));
-        out.push((format!("{n} V_B"), "m³", false));
-        out.push((format!("{n} limiter torque"), "N·m", false));
-        out.push((format!("{n} limiter contact"), "-", false));
-    }
-    if dt.engine.is_some() {
-        out.push(("engine torque".into(), "N·m", true));
-        out.push(("engine speed set-point".into(), "rad/s", false));
-    }
-    if dt.propeller.is_some() {
-        out.push(("propeller law torque".into(), "N·m", false));
-        out.push(("ice torque".into(), "N·m", false));
-    }
-    out
+}
+
+/// The peak-torque table: the largest and smallest value of every element-torque channel over `[a, b]` \[s\].
+fn peak_table(time: &[f64], channels: &[Channel], [a, b]: [f64; 2]) -> Vec<PeakRow> {
+    channels
+        .iter()
+        .filter(|c| c.torque)
+        .map(|c| {
+            let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+            for (t, v) in time.iter().zip(&c.values) {
+                if *t >= a && *t <= b {
+                    hi = hi.max(*v);
+                    lo = lo.min(*v);
+                }
+            }
+            PeakRow {
+                key: c.key.clone(),
+                name: c.name.clone(),
+                max_torque: hi,
+                min_torque: lo,
+                response_torque: hi.abs().max(lo.abs()),
+            }
+        })
+        .collect()
 }
 
 /// Run the drive train from rest through the run-up, the ice sequence and `after_ice` seconds after it.
 pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Error> {
     let mut dt = build(model, opts)?;
-    let coupling_desc = match opts.coupling {
-        CouplingChoice::Hydraulic => dt.coupling.as_ref().map_or("linear elements only".to_string(), |c| {
-            format!(
-                "hydraulic ({} cells, h = {:.2} mm, C_d·A = {:.4e} m²)",
-                c.element.model.cells,
-                c.element.model.spring_height * 1e3,
-                c.element.model.orifice_area
-            )
-        }),
-        CouplingChoice::Linear { reference_frequency } => {
-            format!("linear (C_Tstat, damping at {reference_frequency} rad/s)")
-        }
-    };
+    let coupling_desc = coupling_description(&dt, opts.coupling);
     let n = dt.n();
     let x0 = vec![0.0; n];
     let (max_steps, wall) = budgets(opts)?;
@@ -500,20 +543,14 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
     let limits = RunLimits::new(model, opts);
     // end time: the ice sequence's end is known once it starts (its duration in angle at the bollard speed is
     // only an estimate before): integrate to a provisional end and extend
-    let names = channel_names(&dt);
+    let keys = channels::keys(&dt);
     let mut time = Vec::new();
-    let mut values: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); keys.len()];
     let mut next_out = 0usize;
-    let mut t_end = if dt.propeller.as_ref().is_some_and(|p| p.ice.is_some()) { f64::INFINITY } else { opts.end_time };
-    let mut ice_begin: Option<f64> = None;
-    let mut ice_end: Option<f64> = None;
-    let mut state_at_ice = None;
-    let mut first_contact = None;
-    let mut contact_in_ice = false;
-    let mut any_contact = false;
+    let mut t_end = if dt.propeller().is_some_and(|p| p.ice.is_some()) { f64::INFINITY } else { opts.end_time };
+    let mut passed = Milestones::default();
     let stored0 = dt.stored_energy(&x0);
-    let mut waiter = waiter(model, opts, &dt, &names)?;
-    let mut settling = None;
+    let mut waiter = waiter(model, opts, &dt, &keys)?;
     let mut next_sample = 0usize;
     // a provisional horizon while the sequence's end is unknown; short while waiting for the train to settle, so
     // that the contact is armed soon after the criterion holds
@@ -522,7 +559,7 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
     loop {
         let waiting = waiter.as_ref().is_some_and(settle::Waiter::sampling);
         let target = if t_end.is_finite() { t_end } else { horizon(solver.t(), waiting) };
-        let phase = match (ice_begin, ice_end) {
+        let phase = match (passed.ice_begin, passed.ice_end) {
             (None, _) if waiting => "run-up, waiting to settle",
             (Some(_), None) => "ice sequence",
             (Some(_), Some(_)) => "after the ice",
@@ -569,29 +606,29 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
             for (ts, xs) in recorded {
                 let x = dt.physical(&xs);
                 time.push(ts);
-                for (c, v) in values.iter_mut().zip(channel_values(&mut dt, ts, &x)) {
+                for (c, v) in values.iter_mut().zip(channels::values(&mut dt, ts, &x)) {
                     c.push(v);
                 }
             }
             if let Some(w) = waiter.as_mut() {
                 for (ts, xs) in monitored {
                     let x = dt.physical(&xs);
-                    let theta = dt.propeller.as_ref().map_or(0.0, |p| x[p.dof.0] * p.dof.1);
-                    w.sample(ts, theta, &channel_values(&mut dt, ts, &x));
+                    let theta = dt.propeller().map_or(0.0, |p| p.angle(&x));
+                    w.sample(ts, theta, &channels::values(&mut dt, ts, &x));
                 }
                 if let Some(reason) = w.overdue(solver.t()) {
                     return Err(stopped(&solver, reason.into()));
                 }
                 // settled: the first contact at the next propeller angle at the start phase
                 let x = dt.physical(solver.x());
-                if let Some(p) = dt.propeller.as_mut()
-                    && let Some(angle) = w.arm(x[p.dof.0] * p.dof.1)
+                if let Some(p) = dt.propeller_mut()
+                    && let Some(angle) = w.arm(p.angle(&x))
                     && let Some(seq) = p.ice.take()
                 {
                     p.ice = Some(seq.with_start_angle(angle));
                     p.ice_started = true;
                     p.next_breakpoint = Some(angle);
-                    armed = Some((solver.t(), x[p.dof.0] * p.dof.1, angle));
+                    armed = Some((solver.t(), p.angle(&x), angle));
                     solver.system_changed();
                 }
             }
@@ -605,46 +642,15 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
             }
             Stop::Event(ev) => {
                 let x = dt.physical(&ev.x);
-                match ev.index {
-                    0 | 1 => {
-                        let c = &mut dt.coupling.as_mut().expect("coupling").element;
-                        c.contact = c.contact.after_event(ev.index);
-                        if c.contact != Contact::Free {
-                            any_contact = true;
-                            first_contact.get_or_insert(ev.t);
-                            if ice_begin.is_some_and(|b| ev.t >= b)
-                                && ice_end.is_none_or(|e| ev.t <= e + opts.after_ice)
-                            {
-                                contact_in_ice = true;
-                            }
-                        }
-                    }
-                    2 => {
-                        let p = dt.propeller.as_mut().expect("propeller");
-                        let seq = p.ice.as_ref().expect("ice");
-                        let th = x[p.dof.0] * p.dof.1;
-                        p.next_breakpoint =
-                            seq.next_breakpoint_after(th - seq.start_angle()).map(|b| b + seq.start_angle());
-                        if ice_begin.is_none() {
-                            ice_begin = Some(ev.t);
-                            state_at_ice = Some(x.clone());
-                            contact_in_ice |= dt.coupling.as_ref().is_some_and(|c| c.element.contact != Contact::Free);
-                            settling = waiter.as_mut().and_then(|w| w.finish(ev.t, th));
-                        }
-                        if p.next_breakpoint.is_none() {
-                            ice_end = Some(ev.t);
-                            t_end = ev.t + opts.after_ice;
-                        }
-                    }
-                    // schedule steps: the solver restarts on the discontinuity
-                    _ => {}
+                if let Some(end) = passed.on_event(&mut dt, ev.index, ev.t, &x, waiter.as_mut(), opts.after_ice) {
+                    t_end = end;
                 }
                 solver.system_changed();
             }
         }
         // a run that cannot begin or end its ice sequence stops here, within its stated simulated time
-        let theta = dt.propeller.as_ref().map_or(0.0, |p| dt.physical(solver.x())[p.dof.0] * p.dof.1);
-        if let Some(reason) = limits.exceeded(solver.t(), theta, armed, ice_begin, ice_end) {
+        let theta = dt.propeller().map_or(0.0, |p| p.angle(&dt.physical(solver.x())));
+        if let Some(reason) = limits.exceeded(solver.t(), theta, armed, passed.ice_begin, passed.ice_end) {
             return Err(stopped(&solver, reason.into()));
         }
     }
@@ -658,49 +664,35 @@ pub fn run(model: &Model, opts: &TransientOptions) -> Result<TransientResult, Er
         dissipated: xf[ie + 3] + xf[ie + 4] + xf[ie + 5] + xf[ie + 6],
         stored,
     };
-    let channels: Vec<Channel> = names
+    let channels: Vec<Channel> = keys
         .into_iter()
         .zip(values)
-        .map(|((name, unit, torque), values)| Channel { name, unit, values, torque })
+        .map(|(key, values)| Channel {
+            name: key.to_string(),
+            unit: key.unit(),
+            torque: key.is_element_torque(),
+            key,
+            values,
+        })
         .collect();
-    let window = ice_begin.map(|b| [b, ice_end.map_or(solver.t(), |e| (e + opts.after_ice).min(solver.t()))]);
-    let peaks = match window {
-        Some([a, b]) => channels
-            .iter()
-            .filter(|c| c.torque)
-            .map(|c| {
-                let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
-                for (t, v) in time.iter().zip(&c.values) {
-                    if *t >= a && *t <= b {
-                        hi = hi.max(*v);
-                        lo = lo.min(*v);
-                    }
-                }
-                PeakRow {
-                    name: c.name.clone(),
-                    max_torque: hi,
-                    min_torque: lo,
-                    response_torque: hi.abs().max(lo.abs()),
-                }
-            })
-            .collect(),
-        None => Vec::new(),
-    };
-    let ice = dt.propeller.as_ref().and_then(|p| p.ice.as_ref());
+    let window =
+        passed.ice_begin.map(|b| [b, passed.ice_end.map_or(solver.t(), |e| (e + opts.after_ice).min(solver.t()))]);
+    let peaks = window.map_or_else(Vec::new, |w| peak_table(&time, &channels, w));
+    let ice = dt.propeller().and_then(|p| p.ice.as_ref());
     Ok(TransientResult {
         time,
         channels,
         peaks,
         ice_window: window,
-        ice_end,
+        ice_end: passed.ice_end,
         q_max: ice.map(|s| s.q_max()),
         impacts: ice.map(|s| s.impacts()),
-        limiter_engaged: (any_contact, contact_in_ice),
-        limiter_first_contact: first_contact,
+        limiter_engaged: (passed.any_contact, passed.contact_in_ice),
+        limiter_first_contact: passed.first_contact,
         energy,
         stats: *solver.stats(),
-        state_at_ice,
-        settling,
+        state_at_ice: passed.state_at_ice,
+        settling: passed.settling,
         coupling: coupling_desc,
     })
 }
@@ -781,9 +773,9 @@ fn waiter(
     model: &Model,
     opts: &TransientOptions,
     dt: &DriveTrain,
-    names: &[(String, &'static str, bool)],
+    keys: &[ChannelKey],
 ) -> Result<Option<settle::Waiter>, Error> {
-    let (Some(p), Some(load)) = (dt.propeller.as_ref(), opts.ice.or(model.ice)) else { return Ok(None) };
+    let (Some(p), Some(load)) = (dt.propeller(), opts.ice.or(model.ice)) else { return Ok(None) };
     if p.ice.is_none() {
         return Ok(None);
     }
@@ -802,10 +794,10 @@ fn waiter(
     let tolerance = positive("ice.settling_tolerance", opts.settling_tolerance.unwrap_or(load.settling_tolerance))?;
     let max_time = positive("ice.max_settling_time", opts.max_settling_time.unwrap_or(load.max_settling_time))?;
     let node = model.propeller.as_ref().map_or(0, |q| q.node);
-    let speed_name = format!("{} speed", model.nodes[node].name);
-    let speed = names.iter().position(|n| n.0 == speed_name).unwrap_or(0);
+    let speed_key = ChannelKey::NodeSpeed { node: model.nodes[node].name.clone() };
+    let speed = keys.iter().position(|k| *k == speed_key).unwrap_or(0);
     let bollard = load.q_max.bollard_speed_rps * std::f64::consts::TAU;
-    let nominal = dt.engine.as_ref().map_or(load.q_max.torque, |(e, _)| e.nominal_torque);
+    let nominal = dt.engine().map_or(load.q_max.torque, |e| e.engine.nominal_torque);
     if max_time > MAX_SETTLING_TIME {
         return Err(InputError::key(
             &model.source,
@@ -825,8 +817,8 @@ fn waiter(
         .into());
     }
     // the propeller turns only if the engine's set-point does not end at rest
-    let Some((engine, _)) = dt.engine.as_ref().filter(|_| opts.governor) else {
-        return Ok(Some(waiter_for(names, speed, bollard, nominal, earliest, phase, opts, tolerance, max_time)));
+    let Some(engine) = dt.engine().map(|e| &e.engine).filter(|_| opts.governor) else {
+        return Ok(Some(waiter_for(keys, speed, bollard, nominal, earliest, phase, opts, tolerance, max_time)));
     };
     let last = engine.schedule.points.last().map_or(0.0, |p| p.1);
     if last <= 0.0 {
@@ -862,12 +854,12 @@ fn waiter(
             .into());
         }
     }
-    Ok(Some(waiter_for(names, speed, bollard, nominal, earliest, phase, opts, tolerance, max_time)))
+    Ok(Some(waiter_for(keys, speed, bollard, nominal, earliest, phase, opts, tolerance, max_time)))
 }
 
 #[allow(clippy::too_many_arguments)]
 fn waiter_for(
-    names: &[(String, &'static str, bool)],
+    keys: &[ChannelKey],
     speed: usize,
     bollard: f64,
     nominal: f64,
@@ -877,5 +869,5 @@ fn waiter_for(
     tolerance: f64,
     max_time: f64,
 ) -> settle::Waiter {
-    settle::Waiter::new(names, speed, bollard, nominal, earliest, phase + opts.start_offset, tolerance, max_time)
+    settle::Waiter::new(keys, speed, bollard, nominal, earliest, phase + opts.start_offset, tolerance, max_time)
 }

@@ -159,11 +159,11 @@ pub struct Waiter {
 }
 
 impl Waiter {
-    /// A wait for the channels `names` (name, unit, torque flag) with `speed` the propeller speed channel's index;
+    /// A wait for the channels `keys` (the element torques among them) with `speed` the propeller speed channel's index;
     /// `bollard_speed` [rad/s] and `nominal_torque` [N·m] scale the changes.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
-        names: &[(String, &'static str, bool)],
+        keys: &[super::ChannelKey],
         speed: usize,
         bollard_speed: f64,
         nominal_torque: f64,
@@ -173,9 +173,9 @@ impl Waiter {
         max_time: f64,
     ) -> Waiter {
         let mut channels = vec![speed];
-        channels.extend((0..names.len()).filter(|&k| names[k].2));
+        channels.extend((0..keys.len()).filter(|&k| keys[k].is_element_torque()));
         let scales = channels.iter().map(|&k| if k == speed { bollard_speed } else { nominal_torque }).collect();
-        let monitor = Monitor::new(channels.iter().map(|&k| names[k].0.clone()).collect(), scales);
+        let monitor = Monitor::new(channels.iter().map(|&k| keys[k].to_string()).collect(), scales);
         let earliest_time = match earliest {
             Earliest::Time(t) => Some(t),
             Earliest::Angle(_) => None,

@@ -61,13 +61,13 @@ impl CellModel {
     pub fn new(c: &HydraulicCoupling) -> CellModel {
         let beam = c.beam();
         let l = c.spring_length();
-        let (r1, r2) = (c.inner_radius, c.outer_radius);
-        let i = c.load_points;
+        let (r1, r2) = (c.inner_radius(), c.outer_radius());
+        let i = c.load_points();
         let xs: Vec<f64> = (0..i).map(|j| (j as f64 + 0.5) * l / i as f64).collect();
-        let area = l * c.spring_width / i as f64;
+        let area = l * c.spring_width() / i as f64;
         let mut dofs = vec![Dof::deflection(0.0), Dof::deflection(l), Dof::slope(l)];
         dofs.extend(xs.iter().map(|&x| Dof::deflection(x)));
-        let modal = beam.modal_model(c.modes, c.modal_damping_ratio, &dofs).expect("validated beam");
+        let modal = beam.modal_model(c.modes(), c.modal_damping_ratio(), &dofs).expect("validated beam");
         let nm = modal.modes.len();
         debug_assert_eq!(modal.modes[0], Mode::Translation);
         let r = &modal.mode_matrix; // nm × nd
@@ -168,7 +168,7 @@ impl CellModel {
         let mut q = vec![0.0; self.nq()];
         q[0] = 1.0;
         q[1] = 1.0;
-        q[2] = c.inner_radius + 0.5 * c.spring_length();
+        q[2] = c.inner_radius() + 0.5 * c.spring_length();
         q[3] = 1.0;
         q
     }

@@ -139,7 +139,7 @@ impl HydraulicElement {
 
     /// Weight of a modelled cell: n/modelled [-].
     pub fn weight(&self) -> f64 {
-        self.model.cells as f64 / self.modelled as f64
+        self.model.cells() as f64 / self.modelled as f64
     }
 
     /// True when state `offset` of the element is a modal rate η̇.

@@ -53,7 +53,7 @@ pub fn member_dynamic_stiffness(c: &HydraulicCoupling, cell: &CellModel, omega: 
     let zee = Mat::<c64>::from_fn(m, m, |a, b| z[(2 + a, 2 + b)]);
     let zem = Mat::<c64>::from_fn(m, 2, |a, b| z[(2 + a, b)]);
     let x = zee.partial_piv_lu().solve(&zem);
-    let n = c.cells as f64;
+    let n = c.cells() as f64;
     let mut out = [[c64::new(0.0, 0.0); 2]; 2];
     for a in 0..2 {
         for b in 0..2 {

@@ -327,17 +327,17 @@ pub struct HydraulicCoupling {
     /// Radial clearance ΔK_r (slit height) \[m\].
     pub radial_clearance: f64,
     /// Spring width w \[m\].
-    pub spring_width: f64,
+    spring_width: f64,
     /// Reported catalogue extras: D, B, T_d,p, φ_nominal.
     pub catalogue_extras: [Option<f64>; 4],
     /// n_cell [-].
-    pub cells: usize,
+    cells: usize,
     /// r1 \[m\].
-    pub inner_radius: f64,
+    inner_radius: f64,
     /// r2 \[m\].
-    pub outer_radius: f64,
+    outer_radius: f64,
     /// h of the uniform spring \[m\].
-    pub spring_height: f64,
+    spring_height: f64,
     /// Whether h was calibrated to C_Tstat at load time.
     pub spring_height_calibrated: bool,
     /// h1, h2 \[m\].
@@ -351,15 +351,15 @@ pub struct HydraulicCoupling {
     /// r_P \[m\].
     pub wall_radius: f64,
     /// E \[Pa\].
-    pub youngs_modulus: f64,
+    youngs_modulus: f64,
     /// ρ_spring [kg/m³].
-    pub spring_density: f64,
+    spring_density: f64,
     /// ξ [-].
-    pub modal_damping_ratio: f64,
+    modal_damping_ratio: f64,
     /// N [-].
-    pub modes: usize,
+    modes: usize,
     /// i [-].
-    pub load_points: usize,
+    load_points: usize,
     /// Connection: None = exact; Some([tip N/m, clamp N/m, clamp N·m/rad]).
     pub connection: Option<[f64; 3]>,
     /// Oil.
@@ -409,8 +409,9 @@ impl HydraulicCoupling {
     /// Validate the sections of a coupling parameter file written in code: the checks of
     /// [`HydraulicCoupling::from_toml`], with its messages; `source` names the coupling in them (e.g.
     /// `"<builder>"`). This and the file readers are the only ways to make a `HydraulicCoupling`, so every one
-    /// met the checks (the fields stay public for reading and for studies that vary them; the `with_*` copies
-    /// do not check, [`HydraulicCoupling::try_with_spring_height`] does).
+    /// met the checks. The spring's and the cells' dimensions are private (read them by their methods) and change
+    /// only through the `with_*` copies, which keep the beam a beam; [`HydraulicCoupling::try_with_spring_height`]
+    /// applies the file's full checks to a value from a user.
     ///
     /// ```
     /// use torvib::coupling::hydraulic::{HydraulicCoupling, bc_110, params::CouplingFile};
@@ -435,6 +436,59 @@ impl HydraulicCoupling {
             self.cells,
         )?;
         Ok(self.with_spring_height(h))
+    }
+
+    // The spring's and the cells' dimensions are private: `beam`'s and the cell model's `expect`s rest on
+    // them; they change only through the checked copies below.
+
+    /// Spring width w \[m\].
+    pub fn spring_width(&self) -> f64 {
+        self.spring_width
+    }
+
+    /// n_cell [-].
+    pub fn cells(&self) -> usize {
+        self.cells
+    }
+
+    /// r1 \[m\].
+    pub fn inner_radius(&self) -> f64 {
+        self.inner_radius
+    }
+
+    /// r2 \[m\].
+    pub fn outer_radius(&self) -> f64 {
+        self.outer_radius
+    }
+
+    /// h of the uniform spring \[m\].
+    pub fn spring_height(&self) -> f64 {
+        self.spring_height
+    }
+
+    /// E \[Pa\].
+    pub fn youngs_modulus(&self) -> f64 {
+        self.youngs_modulus
+    }
+
+    /// ρ_spring [kg/m³].
+    pub fn spring_density(&self) -> f64 {
+        self.spring_density
+    }
+
+    /// ξ [-].
+    pub fn modal_damping_ratio(&self) -> f64 {
+        self.modal_damping_ratio
+    }
+
+    /// N [-].
+    pub fn modes(&self) -> usize {
+        self.modes
+    }
+
+    /// i [-].
+    pub fn load_points(&self) -> usize {
+        self.load_points
     }
 
     /// Effective spring length L = r2 − r1 (eq A.1) \[m\].
@@ -514,8 +568,14 @@ impl HydraulicCoupling {
         .expect("validated spring dimensions")
     }
 
-    /// A copy with another spring height h \[m\].
+    /// A copy with another spring height h \[m\] (the slit length follows where it is h). For studies and
+    /// calibrations that stay near a validated h; a value from a user goes through
+    /// [`HydraulicCoupling::try_with_spring_height`], which applies the file's checks.
+    ///
+    /// # Panics
+    /// When h is not positive and finite: the spring would not be a beam.
     pub fn with_spring_height(&self, h: f64) -> Self {
+        assert!(h.is_finite() && h > 0.0, "spring height must be positive and finite, got {h} m");
         let mut c = self.clone();
         let old = c.spring_height;
         c.spring_height = h;
@@ -541,8 +601,44 @@ impl HydraulicCoupling {
         c
     }
 
+    /// A copy with other spring radii r1 < r2 \[m\] (the spring length L = r2 − r1 follows); for studies of the
+    /// geometry near a validated coupling.
+    ///
+    /// # Panics
+    /// Unless 0 < r1 < r2, both finite: the spring would have no length.
+    pub fn with_radii(&self, inner_radius: f64, outer_radius: f64) -> Self {
+        assert!(
+            inner_radius.is_finite() && outer_radius.is_finite() && 0.0 < inner_radius && inner_radius < outer_radius,
+            "spring radii must satisfy 0 < r1 < r2, got r1 = {inner_radius} m, r2 = {outer_radius} m"
+        );
+        let mut c = self.clone();
+        c.inner_radius = inner_radius;
+        c.outer_radius = outer_radius;
+        c
+    }
+
+    /// A copy with `modes` retained flexible spring modes of modal damping ratio `damping_ratio` ξ [-].
+    ///
+    /// # Panics
+    /// Beyond the file's limits (`spring.modes` ≤ 50, `spring.modal_damping_ratio` finite and ≥ 0).
+    pub fn with_spring_modes(&self, modes: usize, damping_ratio: f64) -> Self {
+        assert!(modes <= 50, "at most 50 spring modes, got {modes}");
+        assert!(
+            damping_ratio.is_finite() && damping_ratio >= 0.0,
+            "modal damping ratio must be ≥ 0, got {damping_ratio}"
+        );
+        let mut c = self.clone();
+        c.modes = modes;
+        c.modal_damping_ratio = damping_ratio;
+        c
+    }
+
     /// A copy with another number of cells (stiffness and nominal torque of the catalogue scaled with it).
+    ///
+    /// # Panics
+    /// When `cells` is 0 (the command line and the files refuse it first).
     pub fn with_cells(&self, cells: usize) -> Self {
+        assert!(cells >= 1, "a coupling has at least one cell");
         let mut c = self.clone();
         let f = cells as f64 / self.cells as f64;
         c.catalogue.static_stiffness *= f;

@@ -24,12 +24,12 @@ fn influence(a: f64, b: f64, ei: f64) -> f64 {
 /// Static stiffness of the springs alone (free oil) [N·m/rad].
 pub fn free_oil_stiffness(c: &HydraulicCoupling) -> f64 {
     let l = c.spring_length();
-    let ei = c.youngs_modulus * c.second_moment();
+    let ei = c.youngs_modulus() * c.second_moment();
     let mut compliance = l.powi(3) / (3.0 * ei);
     if let Some([kt, kc, kr]) = c.connection {
         compliance += 1.0 / kt + 1.0 / kc + l * l / kr;
     }
-    c.cells as f64 * c.inner_radius.powi(2) / compliance
+    c.cells() as f64 * c.inner_radius().powi(2) / compliance
 }
 
 /// Static stiffness with the slit closed (springs plus trapped oil), linearised about the mean pressure;
@@ -39,9 +39,9 @@ pub fn trapped_oil_stiffness(c: &HydraulicCoupling) -> Option<f64> {
         return None;
     }
     let l = c.spring_length();
-    let ei = c.youngs_modulus * c.second_moment();
-    let i = c.load_points;
-    let area = l * c.spring_width / i as f64;
+    let ei = c.youngs_modulus() * c.second_moment();
+    let i = c.load_points();
+    let area = l * c.spring_width() / i as f64;
     // load points at segment centres x_j, measured from the clamp: ξ_j = L − x_j
     let xi: Vec<f64> = (0..i).map(|j| l - (j as f64 + 0.5) * l / i as f64).collect();
     let gtt = influence(l, l, ei);
@@ -54,11 +54,11 @@ pub fn trapped_oil_stiffness(c: &HydraulicCoupling) -> Option<f64> {
     }
     let kappa = 2.0 * c.oil.effective_bulk_modulus(c.oil.mean_pressure) / c.chamber_volume();
     let wall = c.wall_area * c.wall_radius;
-    let r1 = c.inner_radius;
+    let r1 = c.inner_radius();
     // φ = 1: Δp·[1 + κ(g_pp − g_tp²/g_tt)] = κ·(wall − g_tp·r1/g_tt)
     let dp = kappa * (wall - gtp * r1 / gtt) / (1.0 + kappa * (gpp - gtp * gtp / gtt));
     let p = (r1 - gtp * dp) / gtt;
-    Some(c.cells as f64 * (r1 * p + wall * dp))
+    Some(c.cells() as f64 * (r1 * p + wall * dp))
 }
 
 /// Spring height h giving static stiffness `target` with free oil (inverting k ∝ h³ for exact constraints,

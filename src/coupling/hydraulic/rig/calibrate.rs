@@ -122,7 +122,7 @@ impl Parameter {
     /// The parameter's value in `c` [unit of the parameter].
     pub fn get(self, c: &HydraulicCoupling) -> f64 {
         match self {
-            Parameter::SpringHeight => c.spring_height,
+            Parameter::SpringHeight => c.spring_height(),
             Parameter::OrificeArea => c.orifice_area,
             Parameter::AirFraction => c.oil.air_fraction,
             Parameter::SlitLength => c.slit_length,
@@ -165,8 +165,8 @@ impl Parameter {
     pub fn physical_range(self, c: &HydraulicCoupling) -> (f64, f64) {
         let l = c.spring_length();
         match self {
-            Parameter::SpringHeight => (0.0, (2.0 * std::f64::consts::PI * c.inner_radius / c.cells as f64).min(l)),
-            Parameter::OrificeArea => (0.0, l * c.spring_width),
+            Parameter::SpringHeight => (0.0, (2.0 * std::f64::consts::PI * c.inner_radius() / c.cells() as f64).min(l)),
+            Parameter::OrificeArea => (0.0, l * c.spring_width()),
             Parameter::AirFraction => (0.0, 0.5),
             Parameter::SlitLength => (0.0, l),
             Parameter::MeanPressure => (c.oil.vapour_pressure, 1e8),

@@ -36,21 +36,13 @@ pub fn static_studies(c: &HydraulicCoupling) -> Vec<StaticStudy> {
         trapped_oil: values.iter().map(|&v| statics::trapped_oil_stiffness(&set(c, v)).unwrap_or(f64::NAN)).collect(),
         values,
     };
-    out.push(make("spring height h [m]", span(c.spring_height), &|c, v| c.with_spring_height(v)));
+    out.push(make("spring height h [m]", span(c.spring_height()), &|c, v| c.with_spring_height(v)));
     let r1s: Vec<f64> =
-        span(c.inner_radius).into_iter().filter(|&r| r < c.outer_radius - 2.0 * c.spring_height).collect();
-    out.push(make("inner radius r1 [m]", r1s, &|c, v| {
-        let mut m = c.clone();
-        m.inner_radius = v;
-        m
-    }));
+        span(c.inner_radius()).into_iter().filter(|&r| r < c.outer_radius() - 2.0 * c.spring_height()).collect();
+    out.push(make("inner radius r1 [m]", r1s, &|c, v| c.with_radii(v, c.outer_radius())));
     let r2s: Vec<f64> =
-        span(c.outer_radius).into_iter().filter(|&r| r > c.inner_radius + 2.0 * c.spring_height).collect();
-    out.push(make("outer radius r2 [m]", r2s, &|c, v| {
-        let mut m = c.clone();
-        m.outer_radius = v;
-        m
-    }));
+        span(c.outer_radius()).into_iter().filter(|&r| r > c.inner_radius() + 2.0 * c.spring_height()).collect();
+    out.push(make("outer radius r2 [m]", r2s, &|c, v| c.with_radii(c.inner_radius(), v)));
     out
 }
 
