@@ -1,9 +1,11 @@
 //! Linear-algebra building blocks on top of faer: a shared sparsity pattern, sparse LU with symbolic reuse,
 //! dense helpers (balancing), Gauss–Legendre quadrature and the eigensolvers used by the modal analysis.
 
+mod ldlt;
 mod pattern;
 mod sparse_lu;
 
+pub use ldlt::SymmetricLdlt;
 pub use pattern::Pattern;
 pub use sparse_lu::{SparseLuComplex, SparseLuReal};
 pub mod dense;

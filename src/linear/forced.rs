@@ -5,9 +5,9 @@
 //! solution of Z(hΩ)·x = F. The vibratory torque of every element is reported per harmonic, and as the sum of
 //! the harmonic amplitudes (an upper bound of the peak vibratory torque, reached when the phases line up).
 
+use super::zsolve::ZSolverProto;
 use crate::assembly::{Assembly, OutputKind};
 use crate::error::ComputeError;
-use crate::la::SparseLuComplex;
 use faer::c64;
 use rayon::prelude::*;
 
@@ -79,22 +79,21 @@ pub fn forced_response(asm: &Assembly, speeds: &[f64]) -> Result<ForcedResponse,
             f
         })
         .collect();
-    let proto = SparseLuComplex::new(&asm.pattern)?;
+    let proto = ZSolverProto::new(&asm.pattern)?;
     let nnz = asm.pattern.nnz();
     // per speed: [output][harmonic]
     let per_speed: Vec<Vec<Vec<f64>>> = speeds
         .par_iter()
         .map(|&speed| -> Result<Vec<Vec<f64>>, ComputeError> {
             let zb = asm.dynamic_stiffness_base(speed);
-            let mut lu = proto.share_symbolic();
+            let mut solver = proto.solver();
             let mut z = vec![c64::new(0.0, 0.0); nnz];
             let mut res = vec![vec![0.0; harmonics.len()]; outputs.len()];
             for (hi, &h) in harmonics.iter().enumerate() {
                 let w = h * speed;
                 zb.fill(w, &mut z);
-                lu.factor(&z)?;
                 let mut x = forces[hi].clone();
-                lu.solve_in_place(&mut x).map_err(|e| {
+                solver.solve(&z, &mut x).map_err(|e| {
                     ComputeError::failed(format!("forced response, harmonic {h} at {speed:.4} rad/s"), e.to_string())
                 })?;
                 for (oi, &o) in outputs.iter().enumerate() {

@@ -6,6 +6,7 @@ pub mod forced;
 pub mod margin;
 pub mod modes;
 pub mod transfer;
+mod zsolve;
 
 pub use campbell::{Campbell, Crossing, OrderLine, campbell, default_order_lines};
 pub use forced::{ForcedResponse, forced_response};

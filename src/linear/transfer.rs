@@ -1,10 +1,10 @@
-//! Transfer functions H(jω) from a torque at a node to any output, by a sparse complex LU of the dynamic
+//! Transfer functions H(jω) from a torque at a node to any output, by a sparse complex LDLᵀ (or LU) of the dynamic
 //! stiffness Z(ω) = K + iωC − ω²M + Σ k*_e(ω) per frequency, with the symbolic analysis done once and shared
 //! by the threads (frequencies run in parallel, faer sequential inside).
 
+use super::zsolve::ZSolverProto;
 use crate::assembly::{Assembly, Output};
 use crate::error::ComputeError;
-use crate::la::SparseLuComplex;
 use faer::c64;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -63,7 +63,7 @@ pub fn transfer(
     }
     let force = asm.unit_torque(input_node);
     let zbase = asm.dynamic_stiffness_base(speed);
-    let proto = SparseLuComplex::new(&asm.pattern)?;
+    let proto = ZSolverProto::new(&asm.pattern)?;
     let nnz = asm.pattern.nnz();
     let n = asm.n();
     let threads = rayon::current_num_threads().max(1);
@@ -71,18 +71,17 @@ pub fn transfer(
     let rows: Vec<Vec<c64>> = frequency_hz
         .par_chunks(chunk)
         .map(|fs| -> Result<Vec<Vec<c64>>, ComputeError> {
-            let mut lu = proto.share_symbolic();
+            let mut solver = proto.solver();
             let mut z = vec![c64::new(0.0, 0.0); nnz];
             let mut x = vec![c64::new(0.0, 0.0); n];
             let mut out = Vec::with_capacity(fs.len());
             for &f in fs {
                 let w = 2.0 * PI * f;
                 zbase.fill(w, &mut z);
-                lu.factor(&z).map_err(|e| at_frequency(e, f))?;
                 for (xi, bi) in x.iter_mut().zip(&force) {
                     *xi = c64::new(*bi, 0.0);
                 }
-                lu.solve_in_place(&mut x).map_err(|e| at_frequency(e, f))?;
+                solver.solve(&z, &mut x).map_err(|e| at_frequency(e, f))?;
                 out.push(outputs.iter().map(|o| o.value(w, &x)).collect());
             }
             Ok(out)

@@ -1,0 +1,333 @@
+//! Sparse LDLᵀ of a complex *symmetric* matrix (Z = Zᵀ, not Hermitian) on a fixed [`Pattern`], for the
+//! frequency sweeps: the dynamic stiffness Z(ω) = K + iωC − ω²M + Σ k*_e(ω) of a drive train is complex
+//! symmetric, and an LDLᵀ of it costs a fraction of a pivoting LU (no row pattern search, half the storage).
+//!
+//! The ordering is faer's approximate minimum degree on the pattern; the elimination tree, the column counts
+//! and the up-looking numeric factorisation follow T. A. Davis's LDL (ACM TOMS 31(4), 2005), with complex
+//! arithmetic and no conjugation. There is no pivoting: [`SymmetricLdlt::solve_checked`] measures the
+//! backward error ‖Zx − b‖∞/(‖Z‖∞‖x‖∞ + ‖b‖∞) of every solve, and the caller falls back to the pivoting LU
+//! when a pivot is zero or the backward error misses the tolerance.
+
+use super::Pattern;
+use crate::error::ComputeError;
+use faer::c64;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::amd;
+
+const NONE: usize = usize::MAX;
+
+/// |Re z| + |Im z|: a norm within a factor √2 of |z| without the cost of `hypot`.
+fn abs1(z: c64) -> f64 {
+    z.re.abs() + z.im.abs()
+}
+
+/// Symbolic analysis shared by the threads: ordering, elimination tree, column pointers of L.
+#[derive(Debug)]
+struct Symbolic {
+    n: usize,
+    /// `perm[k]`: the original index of the k-th pivot.
+    perm: Vec<usize>,
+    /// `perm_inv[i]`: the pivot position of original index i.
+    perm_inv: Vec<usize>,
+    parent: Vec<usize>,
+    /// Column pointers of the strictly lower factor L (length n + 1).
+    l_ptr: Vec<usize>,
+    /// `transpose[p]`: the position of entry (j, i) for the entry (i, j) at position p.
+    transpose: Vec<usize>,
+}
+
+/// A complex-symmetric sparse LDLᵀ with its symbolic analysis done once (shared between threads by
+/// [`SymmetricLdlt::share_symbolic`]) and its numeric storage reused between factorisations.
+#[derive(Debug)]
+pub struct SymmetricLdlt {
+    pattern: Pattern,
+    symbolic: std::sync::Arc<Symbolic>,
+    l_idx: Vec<usize>,
+    l_val: Vec<c64>,
+    d: Vec<c64>,
+    y: Vec<c64>,
+    flag: Vec<usize>,
+    stack: Vec<usize>,
+    lnz: Vec<usize>,
+    work: Vec<c64>,
+    residual: Vec<c64>,
+    /// ‖Z‖∞ of the factored matrix, and its values (for the backward error).
+    norm: f64,
+    /// A bound of the backward error of the factorisation and the solve from the growth of L·D·Lᵀ (∞ when
+    /// the growth is too large for the bound to be useful; then the residual is computed).
+    bound: f64,
+    values: Vec<c64>,
+    factored: bool,
+}
+
+impl SymmetricLdlt {
+    /// Symbolic analysis of `pattern`, or `None` when the pattern is not structurally symmetric (then only
+    /// the LU applies).
+    pub fn new(pattern: &Pattern) -> Result<Option<Self>, ComputeError> {
+        let n = pattern.n();
+        let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
+        let mut transpose = vec![0; pattern.nnz()];
+        for j in 0..n {
+            for p in cp[j]..cp[j + 1] {
+                match pattern.position(j, ri[p]) {
+                    Some(q) => transpose[p] = q,
+                    None => return Ok(None),
+                }
+            }
+        }
+        let mut perm = vec![0usize; n];
+        let mut perm_inv = vec![0usize; n];
+        if n > 0 {
+            let sym = pattern.symbolic();
+            let mut buf = MemBuffer::new(amd::order_scratch::<usize>(n, pattern.nnz()));
+            amd::order(&mut perm, &mut perm_inv, sym.as_ref(), amd::Control::default(), MemStack::new(&mut buf))
+                .map_err(|e| ComputeError::failed("LDLᵀ ordering (AMD)", format!("{e:?}")))?;
+        }
+        // elimination tree and column counts of L (Davis's ldl_symbolic)
+        let mut parent = vec![NONE; n];
+        let mut flag = vec![NONE; n];
+        let mut lnz = vec![0usize; n];
+        for k in 0..n {
+            flag[k] = k;
+            let kk = perm[k];
+            for &r in &ri[cp[kk]..cp[kk + 1]] {
+                let mut i = perm_inv[r];
+                if i < k {
+                    while flag[i] != k {
+                        if parent[i] == NONE {
+                            parent[i] = k;
+                        }
+                        lnz[i] += 1;
+                        flag[i] = k;
+                        i = parent[i];
+                    }
+                }
+            }
+        }
+        let mut l_ptr = Vec::with_capacity(n + 1);
+        l_ptr.push(0);
+        for k in 0..n {
+            l_ptr.push(l_ptr[k] + lnz[k]);
+        }
+        let symbolic = std::sync::Arc::new(Symbolic { n, perm, perm_inv, parent, l_ptr, transpose });
+        Ok(Some(Self::with_symbolic(pattern, symbolic)))
+    }
+
+    fn with_symbolic(pattern: &Pattern, symbolic: std::sync::Arc<Symbolic>) -> Self {
+        let n = symbolic.n;
+        let nnz_l = symbolic.l_ptr[n];
+        Self {
+            pattern: pattern.clone(),
+            l_idx: vec![0; nnz_l],
+            l_val: vec![c64::new(0.0, 0.0); nnz_l],
+            d: vec![c64::new(0.0, 0.0); n],
+            y: vec![c64::new(0.0, 0.0); n],
+            flag: vec![NONE; n],
+            stack: vec![0; n],
+            lnz: vec![0; n],
+            work: vec![c64::new(0.0, 0.0); n],
+            residual: vec![c64::new(0.0, 0.0); n],
+            norm: 0.0,
+            bound: f64::INFINITY,
+            values: vec![c64::new(0.0, 0.0); pattern.nnz()],
+            factored: false,
+            symbolic,
+        }
+    }
+
+    /// A factorisation object sharing this one's symbolic analysis (for another thread).
+    pub fn share_symbolic(&self) -> Self {
+        Self::with_symbolic(&self.pattern, self.symbolic.clone())
+    }
+
+    /// Whether `values` on the pattern are exactly symmetric (Z = Zᵀ).
+    pub fn is_symmetric(&self, values: &[c64]) -> bool {
+        self.symbolic.transpose.iter().enumerate().all(|(p, &q)| values[p] == values[q])
+    }
+
+    /// Numeric factorisation Z = P·L·D·Lᵀ·Pᵀ of the symmetric matrix with `values` on the pattern. Fails on a
+    /// zero or non-finite pivot (the caller then uses the pivoting LU).
+    pub fn factor(&mut self, values: &[c64]) -> Result<(), ComputeError> {
+        self.factored = false;
+        let s = &*self.symbolic;
+        let (cp, ri) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        let zero = c64::new(0.0, 0.0);
+        // ‖Z‖∞ (= ‖Z‖₁ for a symmetric matrix) by columns
+        self.norm =
+            (0..s.n).map(|j| values[cp[j]..cp[j + 1]].iter().map(|v| abs1(*v)).sum::<f64>()).fold(0.0, f64::max);
+        self.values.copy_from_slice(values);
+        let (mut growth, mut row_max) = (0.0f64, 0usize);
+        for k in 0..s.n {
+            self.y[k] = zero;
+            let mut top = s.n;
+            self.flag[k] = k;
+            self.lnz[k] = 0;
+            let kk = s.perm[k];
+            for p in cp[kk]..cp[kk + 1] {
+                let mut i = s.perm_inv[ri[p]];
+                if i <= k {
+                    self.y[i] += values[p];
+                    let mut len = 0;
+                    while self.flag[i] != k {
+                        self.stack[len] = i;
+                        len += 1;
+                        self.flag[i] = k;
+                        i = s.parent[i];
+                    }
+                    while len > 0 {
+                        top -= 1;
+                        len -= 1;
+                        self.stack[top] = self.stack[len];
+                    }
+                }
+            }
+            // stack[top..n] holds the pattern of row k of L in topological order; the first `len` slots used
+            // for the path above lie below `top`, so they never overlap
+            let mut dk = self.y[k];
+            self.y[k] = zero;
+            // growth: row k of |L|·|D|·|L|ᵀ on its diagonal, Σ_i |l_ki|²·|d_i| + |d_k|
+            let mut grow = 0.0;
+            row_max = row_max.max(s.n - top);
+            for t in top..s.n {
+                let i = self.stack[t];
+                let yi = self.y[i];
+                self.y[i] = zero;
+                let (a, b) = (s.l_ptr[i], s.l_ptr[i] + self.lnz[i]);
+                for p in a..b {
+                    let r = self.l_idx[p];
+                    self.y[r] -= self.l_val[p] * yi;
+                }
+                let lki = yi / self.d[i];
+                dk -= lki * yi;
+                grow += lki.norm_sqr() * abs1(self.d[i]);
+                self.l_idx[b] = k;
+                self.l_val[b] = lki;
+                self.lnz[i] += 1;
+            }
+            if dk == zero || !(dk.re.is_finite() && dk.im.is_finite()) {
+                return Err(ComputeError::Singular {
+                    context: "sparse LDLᵀ".into(),
+                    detail: format!("pivot {k} is {dk}"),
+                });
+            }
+            self.d[k] = dk;
+            growth = growth.max(grow + abs1(dk));
+        }
+        // |Z − L·D·Lᵀ| ≤ γ·|L|·|D|·|L|ᵀ (Higham, Accuracy and Stability, Thm 9.3, for any LDLᵀ without
+        // pivoting), and each entry of |L|·|D|·|L|ᵀ is at most √(g_k·g_j) ≤ max g by Cauchy–Schwarz; the
+        // triangular solves add errors of the same form. γ = c·w·ε with w the longest row of the factor and a
+        // factor 8 for complex arithmetic and the solves, times the row length of the filled matrix.
+        let w = (row_max + 2) as f64;
+        let col_max = (0..s.n).map(|j| s.l_ptr[j + 1] - s.l_ptr[j]).max().unwrap_or(0) as f64;
+        let bound = 8.0 * w * (w + col_max) * f64::EPSILON * growth / self.norm;
+        self.bound = if bound.is_finite() { bound } else { f64::INFINITY };
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Solve Z·x = b in place (b is overwritten by x) and return the backward error
+    /// ‖Zx − b‖∞/(‖Z‖∞‖x‖∞ + ‖b‖∞) [-] (∞ when x is not finite): measured from the residual, or, when the
+    /// factorisation's a-priori growth bound is at most `skip_below`, that bound itself.
+    pub fn solve_checked(&mut self, b: &mut [c64], skip_below: f64) -> Result<f64, ComputeError> {
+        if !self.factored {
+            return Err(ComputeError::failed("sparse LDLᵀ", "solve before a successful factorisation"));
+        }
+        let s = &*self.symbolic;
+        let x = &mut self.work;
+        for k in 0..s.n {
+            x[k] = b[s.perm[k]];
+        }
+        for j in 0..s.n {
+            let xj = x[j];
+            for p in s.l_ptr[j]..s.l_ptr[j + 1] {
+                x[self.l_idx[p]] -= self.l_val[p] * xj;
+            }
+        }
+        for j in 0..s.n {
+            x[j] /= self.d[j];
+        }
+        for j in (0..s.n).rev() {
+            let mut xj = x[j];
+            for p in s.l_ptr[j]..s.l_ptr[j + 1] {
+                xj -= self.l_val[p] * x[self.l_idx[p]];
+            }
+            x[j] = xj;
+        }
+        if self.bound <= skip_below {
+            for k in 0..s.n {
+                b[s.perm[k]] = x[k];
+            }
+            if x.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
+                return Ok(self.bound);
+            }
+            return Ok(f64::INFINITY);
+        }
+        // residual r = b − Z·x, in the original ordering, with x still in the pivot ordering
+        let (cp, ri) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        let r = &mut self.residual;
+        r.copy_from_slice(b);
+        let bnorm = b.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
+        let mut xnorm = 0.0f64;
+        for j in 0..s.n {
+            let xj = x[s.perm_inv[j]];
+            xnorm = xnorm.max(abs1(xj));
+            for p in cp[j]..cp[j + 1] {
+                r[ri[p]] -= self.values[p] * xj;
+            }
+        }
+        for k in 0..s.n {
+            b[s.perm[k]] = x[k];
+        }
+        let rnorm = r.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
+        let denom = self.norm * xnorm + bnorm;
+        if !(rnorm.is_finite() && xnorm.is_finite()) || denom == 0.0 {
+            return Ok(f64::INFINITY);
+        }
+        Ok(rnorm / denom)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A complex symmetric tree (a trunk with branches) against a dense solve: the backward error is at
+    /// rounding level and Z·x reproduces b.
+    #[test]
+    fn ldlt_solves_a_complex_symmetric_tree() {
+        // trunk 0-1-2-3-4, branches 1-5-6 and 3-7
+        let edges = [(0, 1), (1, 2), (2, 3), (3, 4), (1, 5), (5, 6), (3, 7)];
+        let n = 8;
+        let pattern = Pattern::new(n, edges.iter().flat_map(|&(a, b)| [(a, b), (b, a)]));
+        let w = 3.0;
+        let mut z = vec![c64::new(0.0, 0.0); pattern.nnz()];
+        for (e, &(a, b)) in edges.iter().enumerate() {
+            let k = c64::new(1.0e3 * (1.0 + e as f64), w * 2.0);
+            for (i, j, s) in [(a, a, 1.0), (b, b, 1.0), (a, b, -1.0), (b, a, -1.0)] {
+                z[pattern.position(i, j).unwrap()] += k * s;
+            }
+        }
+        for i in 0..n {
+            z[pattern.position(i, i).unwrap()] -= c64::new(w * w * (1.0 + i as f64), 0.0);
+        }
+        let mut f = SymmetricLdlt::new(&pattern).unwrap().unwrap();
+        assert!(f.is_symmetric(&z));
+        f.factor(&z).unwrap();
+        let b: Vec<c64> = (0..n).map(|i| c64::new(1.0 + i as f64, -(i as f64))).collect();
+        let mut x = b.clone();
+        let be = f.solve_checked(&mut x, 0.0).unwrap();
+        assert!(f.bound < 1e-12, "growth bound {}", f.bound);
+        assert!(be < 1e-14, "backward error {be}");
+        let mut zx = vec![c64::new(0.0, 0.0); n];
+        pattern.mul_add(&z, &x, &mut zx);
+        for i in 0..n {
+            assert!((zx[i] - b[i]).norm() <= 1e-10 * b[i].norm().max(1.0), "row {i}: {} vs {}", zx[i], b[i]);
+        }
+    }
+
+    #[test]
+    fn ldlt_refuses_an_unsymmetric_pattern() {
+        let pattern = Pattern::new(3, [(0, 1), (1, 2), (2, 1)]);
+        assert!(SymmetricLdlt::new(&pattern).unwrap().is_none());
+    }
+}

@@ -1,0 +1,62 @@
+//! The per-frequency solve Z(ω)·x = f of the sweeps (transfer functions, forced response): a complex-symmetric
+//! LDLᵀ when Z is symmetric (every drive train so far), checked by its backward error (an a-priori bound
+//! from the factor's growth, else the residual), with the pivoting
+//! sparse LU as the fallback for a non-symmetric Z, a zero pivot or a backward error above
+//! [`BACKWARD_ERROR_TOLERANCE`].
+//!
+//! Each frequency's result depends only on that frequency's matrix, never on which thread or which earlier
+//! frequency came before, so a sweep gives the same bits for any thread count.
+
+use crate::error::ComputeError;
+use crate::la::{Pattern, SparseLuComplex, SymmetricLdlt};
+use faer::c64;
+
+/// Largest accepted backward error ‖Zx − f‖∞/(‖Z‖∞‖x‖∞ + ‖f‖∞) of the LDLᵀ solve before the LU takes over [-].
+pub const BACKWARD_ERROR_TOLERANCE: f64 = 1e-12;
+
+/// Symbolic analyses shared by the threads of one sweep.
+pub(crate) struct ZSolverProto {
+    ldlt: Option<SymmetricLdlt>,
+    lu: SparseLuComplex,
+}
+
+impl ZSolverProto {
+    /// Analyse `pattern` once.
+    pub(crate) fn new(pattern: &Pattern) -> Result<Self, ComputeError> {
+        Ok(Self { ldlt: SymmetricLdlt::new(pattern)?, lu: SparseLuComplex::new(pattern)? })
+    }
+
+    /// A solver for one thread.
+    pub(crate) fn solver(&self) -> ZSolver {
+        ZSolver {
+            ldlt: self.ldlt.as_ref().map(SymmetricLdlt::share_symbolic),
+            lu: self.lu.share_symbolic(),
+            b: Vec::new(),
+        }
+    }
+}
+
+/// One thread's solver (numeric storage reused between frequencies).
+pub(crate) struct ZSolver {
+    ldlt: Option<SymmetricLdlt>,
+    lu: SparseLuComplex,
+    b: Vec<c64>,
+}
+
+impl ZSolver {
+    /// Overwrite `x` (holding f on entry) with the solution of Z·x = f for the values `z` on the pattern.
+    pub(crate) fn solve(&mut self, z: &[c64], x: &mut [c64]) -> Result<(), ComputeError> {
+        if let Some(l) = self.ldlt.as_mut().filter(|l| l.is_symmetric(z))
+            && l.factor(z).is_ok()
+        {
+            self.b.clear();
+            self.b.extend_from_slice(x);
+            match l.solve_checked(x, BACKWARD_ERROR_TOLERANCE) {
+                Ok(be) if be <= BACKWARD_ERROR_TOLERANCE => return Ok(()),
+                _ => x.copy_from_slice(&self.b),
+            }
+        }
+        self.lu.factor(z)?;
+        self.lu.solve_in_place(x)
+    }
+}
