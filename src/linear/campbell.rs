@@ -107,8 +107,13 @@ fn at_speed(
 /// Campbell table over `speeds` (speed node, [rad/s]) for the lowest `count` damped pairs.
 pub fn campbell(asm: &Assembly, speeds: &[f64], count: usize, orders: &[OrderLine]) -> Result<Campbell, ComputeError> {
     let und = undamped_modes(asm, (count + asm.rigid_modes).min(asm.n()), &ModeOptions::default())?;
-    let rows: Vec<(Vec<f64>, Vec<f64>)> =
-        speeds.par_iter().map(|&s| at_speed(asm, &und, s, count)).collect::<Result<Vec<_>, _>>()?;
+    // without the propeller law nothing in the damped problem depends on speed: one solve serves every speed
+    // (the same bits a solve per speed would give, since the solve is deterministic)
+    let rows: Vec<(Vec<f64>, Vec<f64>)> = if asm.is_speed_dependent() || speeds.is_empty() {
+        speeds.par_iter().map(|&s| at_speed(asm, &und, s, count)).collect::<Result<Vec<_>, _>>()?
+    } else {
+        vec![at_speed(asm, &und, speeds[0], count)?; speeds.len()]
+    };
     let nmodes = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
     let mut frequency_hz = vec![vec![f64::NAN; speeds.len()]; nmodes];
     let mut damping_ratio = vec![vec![f64::NAN; speeds.len()]; nmodes];
