@@ -8,8 +8,15 @@ fn main() -> ExitCode {
     let cli = torvib::app::Cli::parse();
     match torvib::app::run(cli) {
         Ok(outcome) => {
-            let mut out = std::io::stdout().lock();
-            match out.write_all(outcome.stdout.as_bytes()).and_then(|_| out.flush()) {
+            // a JSON document was streamed to stdout by the command itself; text is written here
+            let written = match outcome.write_error {
+                Some(e) => Err(e),
+                None => {
+                    let mut out = std::io::stdout().lock();
+                    out.write_all(outcome.stdout.as_bytes()).and_then(|_| out.flush())
+                }
+            };
+            match written {
                 Ok(()) => ExitCode::from(u8::try_from(outcome.exit).unwrap_or(1)),
                 // a closed pipe (e.g. `| head`): the reader wanted no more, so end quietly
                 Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {

@@ -21,8 +21,10 @@ use std::path::{Path, PathBuf};
 /// What a command prints and its exit status.
 #[derive(Debug)]
 pub struct Outcome {
-    /// Text for stdout (a table or one JSON document).
+    /// Text for stdout (tables); empty when the command has already streamed its JSON document to stdout.
     pub stdout: String,
+    /// The failure of streaming the JSON document to stdout, if it failed (e.g. a closed pipe).
+    pub write_error: Option<std::io::Error>,
     /// Exit status (0 success, 1 a failed check).
     pub exit: i32,
     /// What the computation reached when it decided a check (e.g. `verdict PASS`), told with a failed write of
@@ -39,7 +41,7 @@ pub fn run(cli: Cli) -> Result<Outcome, Error> {
         super::output::check(option, path, kind)?;
     }
     match cli.command {
-        Command::Modes { model, speed_rpm, count, out } => modes(model, speed_rpm, count, &out),
+        Command::Modes { model, speed_rpm, count, shapes, out } => modes(model, speed_rpm, count, shapes, &out),
         Command::Campbell { model, from_rpm, to_rpm, steps, orders, count, out } => {
             campbell(model, from_rpm, to_rpm, steps, orders, count, &out)
         }
@@ -111,7 +113,15 @@ fn no_non_finite<T: serde::Serialize>(doc: &T) -> Result<(), Error> {
     }
 }
 
-/// Write CSV and plot files if asked, then return the JSON or the text.
+/// Write `doc` as pretty JSON and a newline to stdout through a buffer.
+fn write_json<T: serde::Serialize>(doc: &T) -> Result<(), serde_json::Error> {
+    use std::io::Write;
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    serde_json::to_writer_pretty(&mut w, doc)?;
+    w.write_all(b"\n").and_then(|_| w.flush()).map_err(serde_json::Error::io)
+}
+
+/// Write CSV and plot files if asked, then write the JSON to stdout (streamed) or return the text.
 fn finish<T: serde::Serialize>(
     out: &OutputArgs,
     text: String,
@@ -154,15 +164,18 @@ fn finish_check<T: serde::Serialize>(
         files.add(path.clone(), s);
     }
     files.commit(done.as_deref())?;
-    let stdout = if out.json {
-        let mut s = serde_json::to_string_pretty(&doc)
-            .map_err(|e| Error::Output { path: "stdout".into(), reason: e.to_string() })?;
-        s.push('\n');
-        s
-    } else {
-        text
-    };
-    Ok(Outcome { stdout, exit, done })
+    if out.json {
+        // streamed: serde writes the document straight into a buffered stdout, so no copy of it (as a String
+        // or a serde_json::Value) is ever held
+        let written = write_json(&doc);
+        if let Err(e) = &written
+            && let Some(reason) = e.io_error_kind().is_none().then(|| e.to_string())
+        {
+            return Err(Error::Output { path: "stdout".into(), reason });
+        }
+        return Ok(Outcome { stdout: String::new(), exit, done, write_error: written.err().map(std::io::Error::from) });
+    }
+    Ok(Outcome { stdout: text, exit, done, write_error: None })
 }
 
 fn header(model: &Model) -> String {
@@ -173,6 +186,7 @@ fn modes(
     path: Option<PathBuf>,
     speed_rpm: Option<f64>,
     count: Option<usize>,
+    shapes: rl::Shapes,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
     let model = load(&path)?;
@@ -193,7 +207,7 @@ fn modes(
     text += &format!("All eigenpairs meet the residual tolerance {:.0e}.\n", m.residual_tolerance);
     let names: Vec<String> = model.nodes.iter().map(|n| n.name.clone()).collect();
     let draw = || plot::mode_shapes_svg(&m, &names, 6, &format!("Undamped mode shapes — {}", model.name));
-    finish(out, text, rl::modes_json(&asm, &m), Some(&u), Some(&draw), 0)
+    finish(out, text, rl::modes_json_with(&asm, &m, shapes), Some(&u), Some(&draw), 0)
 }
 
 /// Speeds evenly spaced, ends included [rad/s].
@@ -749,6 +763,7 @@ fn studies(path: Option<PathBuf>, dir: &Path, quick: bool, quiet: bool) -> Resul
         stdout: format!("Studies written to {} (index.html and {} CSV tables)\n", dir.display(), studies.tables.len()),
         exit: 0,
         done: None,
+        write_error: None,
     })
 }
 
@@ -1078,5 +1093,5 @@ fn report(path: Option<PathBuf>, dir: &Path, quiet: bool) -> Result<Outcome, Err
     files.add(dir.join("report.json"), json + "\n");
     files.commit(None)?;
     let text = pages.text + &format!("\nReport written to {} (index.html, report.json)\n", dir.display());
-    Ok(Outcome { stdout: text, exit: 0, done: None })
+    Ok(Outcome { stdout: text, exit: 0, done: None, write_error: None })
 }

@@ -9,6 +9,7 @@ pub mod limits;
 mod output;
 
 use crate::coupling::hydraulic::rig::calibrate::Parameter;
+use crate::report::linear::Shapes;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -58,7 +59,15 @@ impl clap::builder::TypedValueParser for ParameterParser {
 
 /// Torsional vibration analysis of marine propulsion drive trains.
 #[derive(Debug, Parser)]
-#[command(name = "torvib", version, about, long_about = None)]
+#[command(
+    name = "torvib",
+    version,
+    about,
+    long_about = None,
+    after_help = "Threads: the independent parts of a command (Campbell speeds, response frequencies, forced-response \
+                  speeds, rig frequencies, calibration runs, ice-sweep cases) run on RAYON_NUM_THREADS threads \
+                  (default: one per core). The results are the same, bit for bit, for any thread count."
+)]
 pub struct Cli {
     /// The command to run, with its arguments.
     #[command(subcommand)]
@@ -295,6 +304,10 @@ pub enum Command {
         /// Number of modes of each kind (lowest first); default: all for small models, 12 otherwise.
         #[arg(long)]
         count: Option<usize>,
+        /// Mode shapes in the JSON document: `all` (undamped node angles and damped complex shapes), `nodes`
+        /// (the undamped node angles only) or `none` (no shape arrays; for big models).
+        #[arg(long, value_enum, default_value_t = Shapes::All)]
+        shapes: Shapes,
         /// Output options: `--json`, `--csv FILE`, `--plot FILE.svg`.
         #[command(flatten)]
         out: OutputArgs,

@@ -3,9 +3,11 @@
 
 use super::table::{Table, num};
 use crate::assembly::Assembly;
-use crate::linear::{Campbell, ForcedResponse, Margin, Modes, TransferFunction};
+use crate::linear::{Campbell, DampedMode, ForcedResponse, Margin, Modes, TransferFunction, UndampedMode};
 use crate::model::rad_s_to_rpm;
+use faer::c64;
 use serde::Serialize;
+use serde::ser::{SerializeStruct, Serializer};
 use serde_json::{Value, json};
 
 /// Undamped and damped mode tables.
@@ -82,105 +84,169 @@ mod tests {
     }
 }
 
+/// How much of the mode shapes the `modes` document carries (`--shapes`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Shapes {
+    /// No shape arrays: frequencies, damping and residuals only.
+    None,
+    /// The undamped modes' node angles (`shape: [{node, angle}]`); no complex shapes of the damped modes.
+    Nodes,
+    /// Every shape: the undamped node angles and the damped modes' complex node shapes (magnitude, phase).
+    #[default]
+    All,
+}
+
 /// One node of an undamped mode shape.
 #[derive(Serialize)]
-pub struct ShapeEntry<'a> {
+struct ShapeEntry<'a> {
     node: &'a str,
     angle: f64,
 }
 
 /// One node of a damped (complex) mode shape.
 #[derive(Serialize)]
-pub struct ComplexShapeEntry<'a> {
+struct ComplexShapeEntry<'a> {
     node: &'a str,
     magnitude: f64,
     phase_deg: f64,
 }
 
+/// The node angles of an undamped mode, written entry by entry (no list is built).
+struct UndampedShape<'a> {
+    asm: &'a Assembly,
+    shape: &'a [f64],
+}
+
+impl Serialize for UndampedShape<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.asm.model.nodes.iter().zip(self.shape).map(|(n, a)| ShapeEntry { node: &n.name, angle: *a }))
+    }
+}
+
+/// The complex node shape of a damped mode, written entry by entry.
+struct DampedShape<'a> {
+    asm: &'a Assembly,
+    shape: &'a [c64],
+}
+
+impl Serialize for DampedShape<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.asm.model.nodes.iter().zip(self.shape).map(|(n, a)| ComplexShapeEntry {
+            node: &n.name,
+            magnitude: a.norm(),
+            phase_deg: a.arg().to_degrees(),
+        }))
+    }
+}
+
 /// An undamped mode in the `modes` document.
-#[derive(Serialize)]
-pub struct UndampedJson<'a> {
-    mode: usize,
-    frequency_hz: f64,
-    omega_rad_s: f64,
-    rigid: bool,
-    shape: Vec<ShapeEntry<'a>>,
-    residual: f64,
-    self_consistent_iterations: usize,
+struct UndampedJson<'a> {
+    asm: &'a Assembly,
+    index: usize,
+    mode: &'a UndampedMode,
+    shapes: Shapes,
+}
+
+impl Serialize for UndampedJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let u = self.mode;
+        let with_shape = self.shapes != Shapes::None;
+        let mut st = s.serialize_struct("UndampedJson", 6 + usize::from(with_shape))?;
+        st.serialize_field("mode", &(self.index + 1))?;
+        st.serialize_field("frequency_hz", &u.frequency_hz())?;
+        st.serialize_field("omega_rad_s", &u.omega)?;
+        st.serialize_field("rigid", &u.rigid)?;
+        if with_shape {
+            st.serialize_field("shape", &UndampedShape { asm: self.asm, shape: &u.shape })?;
+        }
+        st.serialize_field("residual", &u.residual)?;
+        st.serialize_field("self_consistent_iterations", &u.iterations)?;
+        st.end()
+    }
 }
 
 /// A damped mode in the `modes` document.
-#[derive(Serialize)]
-pub struct DampedJson<'a> {
-    mode: usize,
-    eigenvalue_re: f64,
-    eigenvalue_im: f64,
-    frequency_hz: f64,
-    damping_ratio: f64,
-    residual: f64,
-    self_consistent_iterations: usize,
-    shape: Vec<ComplexShapeEntry<'a>>,
+struct DampedJson<'a> {
+    asm: &'a Assembly,
+    index: usize,
+    mode: &'a DampedMode,
+    shapes: Shapes,
 }
 
-/// The `modes` JSON document (typed: big models have long shape lists).
-#[derive(Serialize)]
-pub struct ModesJson<'a> {
-    model: &'a str,
-    speed_rpm: f64,
-    dofs: usize,
-    undamped: Vec<UndampedJson<'a>>,
-    damped: Vec<DampedJson<'a>>,
-    real_eigenvalues: &'a [f64],
-    residual_tolerance: f64,
-    units: Value,
-}
-
-/// The `modes` JSON document.
-pub fn modes_json<'a>(asm: &'a Assembly, m: &'a Modes) -> ModesJson<'a> {
-    let names: Vec<&str> = asm.model.nodes.iter().map(|n| n.name.as_str()).collect();
-    let undamped = m
-        .undamped
-        .iter()
-        .enumerate()
-        .map(|(i, u)| UndampedJson {
-            mode: i + 1,
-            frequency_hz: u.frequency_hz(),
-            omega_rad_s: u.omega,
-            rigid: u.rigid,
-            shape: names.iter().zip(&u.shape).map(|(n, a)| ShapeEntry { node: n, angle: *a }).collect(),
-            residual: u.residual,
-            self_consistent_iterations: u.iterations,
-        })
-        .collect();
-    let damped = m
-        .damped
-        .iter()
-        .enumerate()
-        .map(|(i, d)| DampedJson {
-            mode: i + 1,
-            eigenvalue_re: d.eigenvalue.re,
-            eigenvalue_im: d.eigenvalue.im,
-            frequency_hz: d.frequency_hz(),
-            damping_ratio: d.damping_ratio(),
-            residual: d.residual,
-            self_consistent_iterations: d.iterations,
-            shape: names
-                .iter()
-                .zip(&d.shape)
-                .map(|(n, a)| ComplexShapeEntry { node: n, magnitude: a.norm(), phase_deg: a.arg().to_degrees() })
-                .collect(),
-        })
-        .collect();
-    ModesJson {
-        model: &asm.model.name,
-        speed_rpm: rad_s_to_rpm(m.speed),
-        dofs: asm.n(),
-        undamped,
-        damped,
-        real_eigenvalues: &m.real_eigenvalues,
-        residual_tolerance: m.residual_tolerance,
-        units: json!({"frequency_hz": "Hz", "omega_rad_s": "rad/s", "eigenvalue": "1/s", "angle": "-"}),
+impl Serialize for DampedJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let d = self.mode;
+        let with_shape = self.shapes == Shapes::All;
+        let mut st = s.serialize_struct("DampedJson", 7 + usize::from(with_shape))?;
+        st.serialize_field("mode", &(self.index + 1))?;
+        st.serialize_field("eigenvalue_re", &d.eigenvalue.re)?;
+        st.serialize_field("eigenvalue_im", &d.eigenvalue.im)?;
+        st.serialize_field("frequency_hz", &d.frequency_hz())?;
+        st.serialize_field("damping_ratio", &d.damping_ratio())?;
+        st.serialize_field("residual", &d.residual)?;
+        st.serialize_field("self_consistent_iterations", &d.iterations)?;
+        if with_shape {
+            st.serialize_field("shape", &DampedShape { asm: self.asm, shape: &d.shape })?;
+        }
+        st.end()
     }
+}
+
+/// The `modes` JSON document. It borrows the result and writes it field by field, so serialising it to a
+/// writer holds nothing beyond the result itself (big models have long shape lists).
+pub struct ModesJson<'a> {
+    asm: &'a Assembly,
+    m: &'a Modes,
+    shapes: Shapes,
+}
+
+impl Serialize for ModesJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (asm, m, shapes) = (self.asm, self.m, self.shapes);
+        let mut st = s.serialize_struct("ModesJson", 8)?;
+        st.serialize_field("model", &asm.model.name)?;
+        st.serialize_field("speed_rpm", &rad_s_to_rpm(m.speed))?;
+        st.serialize_field("dofs", &asm.n())?;
+        st.serialize_field(
+            "undamped",
+            &Seq(|| m.undamped.iter().enumerate().map(|(index, mode)| UndampedJson { asm, index, mode, shapes })),
+        )?;
+        st.serialize_field(
+            "damped",
+            &Seq(|| m.damped.iter().enumerate().map(|(index, mode)| DampedJson { asm, index, mode, shapes })),
+        )?;
+        st.serialize_field("real_eigenvalues", &m.real_eigenvalues)?;
+        st.serialize_field("residual_tolerance", &m.residual_tolerance)?;
+        st.serialize_field(
+            "units",
+            &json!({"frequency_hz": "Hz", "omega_rad_s": "rad/s", "eigenvalue": "1/s", "angle": "-"}),
+        )?;
+        st.end()
+    }
+}
+
+/// A list serialised from an iterator made on demand.
+struct Seq<F>(F);
+
+impl<F, I> Serialize for Seq<F>
+where
+    F: Fn() -> I,
+    I: Iterator,
+    I::Item: Serialize,
+{
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq((self.0)())
+    }
+}
+
+/// The `modes` JSON document, with all the shapes (`--shapes all`).
+pub fn modes_json<'a>(asm: &'a Assembly, m: &'a Modes) -> ModesJson<'a> {
+    modes_json_with(asm, m, Shapes::All)
+}
+
+/// The `modes` JSON document with the shapes that `shapes` asks for.
+pub fn modes_json_with<'a>(asm: &'a Assembly, m: &'a Modes, shapes: Shapes) -> ModesJson<'a> {
+    ModesJson { asm, m, shapes }
 }
 
 /// Campbell table (frequencies per speed), crossings table.
