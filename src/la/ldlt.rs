@@ -287,6 +287,40 @@ impl SymmetricLdlt {
     }
 }
 
+impl SymmetricLdlt {
+    /// One step of iterative refinement of the solution `x` of Z·x = `b` with the current factors:
+    /// x ← x + Z⁻¹(b − Z·x). Returns the backward error of the refined x, measured from its residual [-].
+    pub fn refine(&mut self, b: &[c64], x: &mut [c64]) -> Result<f64, ComputeError> {
+        let n = self.symbolic.n;
+        let mut r = b.to_vec();
+        {
+            let (cp, ri) = (self.pattern.col_ptr(), self.pattern.row_idx());
+            for j in 0..n {
+                for p in cp[j]..cp[j + 1] {
+                    r[ri[p]] -= self.values[p] * x[j];
+                }
+            }
+        }
+        self.solve_checked(&mut r, 0.0)?;
+        let (cp, ri) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        for (xi, ri) in x.iter_mut().zip(&r) {
+            *xi += *ri;
+        }
+        // the backward error of the refined x
+        let mut res = b.to_vec();
+        for j in 0..n {
+            for p in cp[j]..cp[j + 1] {
+                res[ri[p]] -= self.values[p] * x[j];
+            }
+        }
+        let rnorm = res.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
+        let xnorm = x.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
+        let bnorm = b.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
+        let be = rnorm / (self.norm * xnorm + bnorm);
+        Ok(if be.is_finite() { be } else { f64::INFINITY })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,6 +1,7 @@
 //! The per-frequency solve Z(ω)·x = f of the sweeps (transfer functions, forced response): a complex-symmetric
 //! LDLᵀ when Z is symmetric (every drive train so far), checked by its backward error (an a-priori bound
-//! from the factor's growth, else the residual), with the pivoting
+//! from the factor's growth, else the residual, after one step of iterative refinement if needed), with the
+//! pivoting
 //! sparse LU as the fallback for a non-symmetric Z, a zero pivot or a backward error above
 //! [`BACKWARD_ERROR_TOLERANCE`].
 //!
@@ -12,7 +13,7 @@ use crate::la::{Pattern, SparseLuComplex, SymmetricLdlt};
 use faer::c64;
 
 /// Largest accepted backward error ‖Zx − f‖∞/(‖Z‖∞‖x‖∞ + ‖f‖∞) of the LDLᵀ solve before the LU takes over [-].
-pub const BACKWARD_ERROR_TOLERANCE: f64 = 1e-12;
+pub const BACKWARD_ERROR_TOLERANCE: f64 = 1e-14;
 
 /// Symbolic analyses shared by the threads of one sweep.
 pub(crate) struct ZSolverProto {
@@ -53,6 +54,10 @@ impl ZSolver {
             self.b.extend_from_slice(x);
             match l.solve_checked(x, BACKWARD_ERROR_TOLERANCE) {
                 Ok(be) if be <= BACKWARD_ERROR_TOLERANCE => return Ok(()),
+                // one step of iterative refinement with the same factors: x += Z⁻¹(f − Zx)
+                Ok(be) if be.is_finite() && l.refine(&self.b, x).is_ok_and(|be| be <= BACKWARD_ERROR_TOLERANCE) => {
+                    return Ok(());
+                }
                 _ => x.copy_from_slice(&self.b),
             }
         }
