@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""Plot the figures of run.sh (time and peak memory against model size) as an SVG for the README.
+
+Usage: plot.py [/tmp/torvib-scale.csv] [docs/scale.svg]   (needs matplotlib: pip install matplotlib)
+"""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("svg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+src = sys.argv[1] if len(sys.argv) > 1 else "/tmp/torvib-scale.csv"
+dst = sys.argv[2] if len(sys.argv) > 2 else "docs/scale.svg"
+rows = list(csv.DictReader(open(src)))
+series = {}
+for r in rows:
+    series.setdefault((r["tool"], r["task"]), []).append((int(r["n"]), float(r["seconds"]), int(r["kb"]) / 1024))
+labels = {
+    ("torvib", "modes"): "torvib modes (30 + 30)",
+    ("scipy", "modes"): "scipy eigsh + eigs (30 + 30)",
+    ("torvib", "frf"): "torvib FRF, 10 000 frequencies",
+    ("torvib", "campbell"): "torvib Campbell, 200 speeds",
+}
+fig, (ax_t, ax_m) = plt.subplots(1, 2, figsize=(10, 4))
+for key, pts in sorted(series.items()):
+    pts.sort()
+    n = [p[0] for p in pts]
+    style = "--" if key[0] == "scipy" else "-"
+    ax_t.loglog(n, [p[1] for p in pts], style, marker="o", label=labels.get(key, " ".join(key)))
+    ax_m.loglog(n, [p[2] for p in pts], style, marker="o", label=labels.get(key, " ".join(key)))
+ax_t.set_xlabel("inertias (DOFs) of the free-free chain")
+ax_t.set_ylabel("wall time, whole process [s]")
+ax_m.set_xlabel("inertias (DOFs) of the free-free chain")
+ax_m.set_ylabel("peak resident memory [MB]")
+for ax in (ax_t, ax_m):
+    ax.grid(True, which="both", alpha=0.3)
+ax_t.legend(fontsize=8)
+fig.suptitle("torvib scaling against scipy (2-core shared VM; peers/scale/run.sh)")
+fig.tight_layout()
+fig.savefig(dst)
+print(f"wrote {dst}")
