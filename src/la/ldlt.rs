@@ -4,9 +4,12 @@
 //!
 //! The ordering is faer's approximate minimum degree on the pattern; the elimination tree, the column counts
 //! and the up-looking numeric factorisation follow T. A. Davis's LDL (ACM TOMS 31(4), 2005), with complex
-//! arithmetic and no conjugation. There is no pivoting: [`SymmetricLdlt::solve_checked`] measures the
-//! backward error ‖Zx − b‖∞/(‖Z‖∞‖x‖∞ + ‖b‖∞) of every solve, and the caller falls back to the pivoting LU
-//! when a pivot is zero or the backward error misses the tolerance.
+//! arithmetic and no conjugation; the row patterns of L are found once, in the symbolic phase, so a numeric
+//! factorisation is arithmetic only. There is no pivoting: [`SymmetricLdlt::solve_checked`] returns the
+//! backward error ‖Zx − b‖∞/(‖Z‖∞‖x‖∞ + ‖b‖∞) of every solve (an a-priori bound from the growth of
+//! |L|·|D|·|L|ᵀ when that is small enough, else measured from the residual), [`SymmetricLdlt::refine`] does one
+//! step of iterative refinement, and the caller falls back to the pivoting LU when a pivot is zero or the
+//! backward error misses its tolerance.
 
 use super::Pattern;
 use crate::error::ComputeError;
@@ -21,7 +24,7 @@ fn abs1(z: c64) -> f64 {
     z.re.abs() + z.im.abs()
 }
 
-/// Symbolic analysis shared by the threads: ordering, elimination tree, column pointers of L.
+/// Symbolic analysis shared by the threads: ordering, the structure of L and of each step of the factorisation.
 #[derive(Debug)]
 struct Symbolic {
     n: usize,
@@ -29,11 +32,22 @@ struct Symbolic {
     perm: Vec<usize>,
     /// `perm_inv[i]`: the pivot position of original index i.
     perm_inv: Vec<usize>,
-    parent: Vec<usize>,
     /// Column pointers of the strictly lower factor L (length n + 1).
     l_ptr: Vec<usize>,
     /// `transpose[p]`: the position of entry (j, i) for the entry (i, j) at position p.
     transpose: Vec<usize>,
+    /// Row indices of L, column by column (fixed by the pattern).
+    l_idx: Vec<usize>,
+    /// Per pivot k, `a_ptr[k]..a_ptr[k + 1]` indexes `(a_pos, a_row)`: the values of the upper part of
+    /// column k of P·Z·Pᵀ (position in the value array, pivot row ≤ k).
+    a_ptr: Vec<usize>,
+    a_pos: Vec<usize>,
+    a_row: Vec<usize>,
+    /// Per pivot k, `r_ptr[k]..r_ptr[k + 1]` indexes `(r_col, r_pos)`: the pattern of row k of L in
+    /// topological order (column i, position of l_ki in L).
+    r_ptr: Vec<usize>,
+    r_col: Vec<usize>,
+    r_pos: Vec<usize>,
 }
 
 /// A complex-symmetric sparse LDLᵀ with its symbolic analysis done once (shared between threads by
@@ -42,13 +56,9 @@ struct Symbolic {
 pub struct SymmetricLdlt {
     pattern: Pattern,
     symbolic: std::sync::Arc<Symbolic>,
-    l_idx: Vec<usize>,
     l_val: Vec<c64>,
     d: Vec<c64>,
     y: Vec<c64>,
-    flag: Vec<usize>,
-    stack: Vec<usize>,
-    lnz: Vec<usize>,
     work: Vec<c64>,
     residual: Vec<c64>,
     /// ‖Z‖∞ of the factored matrix, and its values (for the backward error).
@@ -109,7 +119,61 @@ impl SymmetricLdlt {
         for k in 0..n {
             l_ptr.push(l_ptr[k] + lnz[k]);
         }
-        let symbolic = std::sync::Arc::new(Symbolic { n, perm, perm_inv, parent, l_ptr, transpose });
+        // the structure of the up-looking factorisation, once: the scattered values of each column and the
+        // topologically ordered pattern of each row of L (Davis's ldl_numeric without the arithmetic)
+        let (mut a_ptr, mut a_pos, mut a_row) = (vec![0], Vec::new(), Vec::new());
+        let (mut r_ptr, mut r_col, mut r_pos) = (vec![0], Vec::new(), Vec::new());
+        let mut l_idx = vec![0; l_ptr[n]];
+        let mut stack = vec![0usize; n];
+        flag.iter_mut().for_each(|f| *f = NONE);
+        lnz.iter_mut().for_each(|c| *c = 0);
+        for k in 0..n {
+            let mut top = n;
+            flag[k] = k;
+            let kk = perm[k];
+            for p in cp[kk]..cp[kk + 1] {
+                let mut i = perm_inv[ri[p]];
+                if i <= k {
+                    a_pos.push(p);
+                    a_row.push(i);
+                    let mut len = 0;
+                    while flag[i] != k {
+                        stack[len] = i;
+                        len += 1;
+                        flag[i] = k;
+                        i = parent[i];
+                    }
+                    while len > 0 {
+                        top -= 1;
+                        len -= 1;
+                        stack[top] = stack[len];
+                    }
+                }
+            }
+            a_ptr.push(a_pos.len());
+            for &i in &stack[top..n] {
+                let pos = l_ptr[i] + lnz[i];
+                l_idx[pos] = k;
+                lnz[i] += 1;
+                r_col.push(i);
+                r_pos.push(pos);
+            }
+            r_ptr.push(r_col.len());
+        }
+        let symbolic = std::sync::Arc::new(Symbolic {
+            n,
+            perm,
+            perm_inv,
+            l_ptr,
+            transpose,
+            l_idx,
+            a_ptr,
+            a_pos,
+            a_row,
+            r_ptr,
+            r_col,
+            r_pos,
+        });
         Ok(Some(Self::with_symbolic(pattern, symbolic)))
     }
 
@@ -118,13 +182,9 @@ impl SymmetricLdlt {
         let nnz_l = symbolic.l_ptr[n];
         Self {
             pattern: pattern.clone(),
-            l_idx: vec![0; nnz_l],
             l_val: vec![c64::new(0.0, 0.0); nnz_l],
             d: vec![c64::new(0.0, 0.0); n],
             y: vec![c64::new(0.0, 0.0); n],
-            flag: vec![NONE; n],
-            stack: vec![0; n],
-            lnz: vec![0; n],
             work: vec![c64::new(0.0, 0.0); n],
             residual: vec![c64::new(0.0, 0.0); n],
             norm: 0.0,
@@ -150,7 +210,7 @@ impl SymmetricLdlt {
     pub fn factor(&mut self, values: &[c64]) -> Result<(), ComputeError> {
         self.factored = false;
         let s = &*self.symbolic;
-        let (cp, ri) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        let cp = self.pattern.col_ptr();
         let zero = c64::new(0.0, 0.0);
         // ‖Z‖∞ (= ‖Z‖₁ for a symmetric matrix) by columns
         self.norm =
@@ -158,53 +218,31 @@ impl SymmetricLdlt {
         self.values.copy_from_slice(values);
         let (mut growth, mut row_max) = (0.0f64, 0usize);
         for k in 0..s.n {
-            self.y[k] = zero;
-            let mut top = s.n;
-            self.flag[k] = k;
-            self.lnz[k] = 0;
-            let kk = s.perm[k];
-            for p in cp[kk]..cp[kk + 1] {
-                let mut i = s.perm_inv[ri[p]];
-                if i <= k {
-                    self.y[i] += values[p];
-                    let mut len = 0;
-                    while self.flag[i] != k {
-                        self.stack[len] = i;
-                        len += 1;
-                        self.flag[i] = k;
-                        i = s.parent[i];
-                    }
-                    while len > 0 {
-                        top -= 1;
-                        len -= 1;
-                        self.stack[top] = self.stack[len];
-                    }
-                }
+            for q in s.a_ptr[k]..s.a_ptr[k + 1] {
+                self.y[s.a_row[q]] += values[s.a_pos[q]];
             }
-            // stack[top..n] holds the pattern of row k of L in topological order; the first `len` slots used
-            // for the path above lie below `top`, so they never overlap
             let mut dk = self.y[k];
             self.y[k] = zero;
             // growth: row k of |L|·|D|·|L|ᵀ on its diagonal, Σ_i |l_ki|²·|d_i| + |d_k|
             let mut grow = 0.0;
-            row_max = row_max.max(s.n - top);
-            for t in top..s.n {
-                let i = self.stack[t];
+            row_max = row_max.max(s.r_ptr[k + 1] - s.r_ptr[k]);
+            for t in s.r_ptr[k]..s.r_ptr[k + 1] {
+                let (i, pos) = (s.r_col[t], s.r_pos[t]);
                 let yi = self.y[i];
                 self.y[i] = zero;
-                let (a, b) = (s.l_ptr[i], s.l_ptr[i] + self.lnz[i]);
-                for p in a..b {
-                    let r = self.l_idx[p];
+                // the entries of column i above row k, in rows < k
+                for p in s.l_ptr[i]..pos {
+                    let r = s.l_idx[p];
                     self.y[r] -= self.l_val[p] * yi;
                 }
                 let lki = yi / self.d[i];
                 dk -= lki * yi;
                 grow += lki.norm_sqr() * abs1(self.d[i]);
-                self.l_idx[b] = k;
-                self.l_val[b] = lki;
-                self.lnz[i] += 1;
+                self.l_val[pos] = lki;
             }
             if dk == zero || !(dk.re.is_finite() && dk.im.is_finite()) {
+                // the work row must start at zero for the next factorisation
+                self.y.iter_mut().for_each(|v| *v = zero);
                 return Err(ComputeError::Singular {
                     context: "sparse LDLᵀ".into(),
                     detail: format!("pivot {k} is {dk}"),
@@ -240,7 +278,7 @@ impl SymmetricLdlt {
         for j in 0..s.n {
             let xj = x[j];
             for p in s.l_ptr[j]..s.l_ptr[j + 1] {
-                x[self.l_idx[p]] -= self.l_val[p] * xj;
+                x[s.l_idx[p]] -= self.l_val[p] * xj;
             }
         }
         for j in 0..s.n {
@@ -249,7 +287,7 @@ impl SymmetricLdlt {
         for j in (0..s.n).rev() {
             let mut xj = x[j];
             for p in s.l_ptr[j]..s.l_ptr[j + 1] {
-                xj -= self.l_val[p] * x[self.l_idx[p]];
+                xj -= self.l_val[p] * x[s.l_idx[p]];
             }
             x[j] = xj;
         }
