@@ -2,11 +2,15 @@
 //! dense helpers (balancing), Gauss–Legendre quadrature and the eigensolvers used by the modal analysis.
 
 mod pattern;
+mod sparse_ldlt;
 mod sparse_lu;
 
 pub use pattern::Pattern;
+pub use sparse_ldlt::SparseLdltReal;
 pub use sparse_lu::{SparseLuComplex, SparseLuReal};
 pub mod dense;
 pub mod qep;
+mod qep_projected;
+pub use qep_projected::Precondition;
 pub mod quadrature;
 pub mod sym_eigen;

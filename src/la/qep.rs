@@ -38,6 +38,10 @@ pub struct QepPair {
     pub residual: f64,
 }
 
+/// Pairs from the projection are polished by nonlinear inverse iteration only above this relative residual:
+/// 1 % of the modal analysis' default tolerance (1e-10), so that results do not sit at its edge [-].
+pub const POLISH_ABOVE: f64 = 1e-12;
+
 /// The matrices of the problem, as values on one pattern.
 pub struct Qep<'a> {
     /// Shared pattern.
@@ -100,6 +104,42 @@ impl Qep<'_> {
         Ok(polished)
     }
 
+    /// [`Qep::nearest`] by the projection onto the undamped modes `start` ([`Qep::nearest_projected`]), the
+    /// Arnoldi route when that does not settle. Only pairs whose residual exceeds [`POLISH_ABOVE`] are
+    /// polished (complex sparse LU of Q(λ)); the others keep the projection's pair and its residual.
+    pub fn nearest_from(
+        &self,
+        sigma: f64,
+        pairs: usize,
+        start: &[Vec<f64>],
+        precondition: &mut super::Precondition<'_>,
+    ) -> Result<Vec<QepPair>, ComputeError> {
+        let found = self.nearest_projected(sigma, pairs, start, precondition)?;
+        let Some(found) = found else {
+            return self.nearest(sigma, pairs);
+        };
+        let mut lu: Option<SparseLuComplex> = None;
+        let mut out = Vec::with_capacity(found.len());
+        for p in found {
+            if p.residual <= POLISH_ABOVE {
+                out.push(p);
+                continue;
+            }
+            let lu = match &mut lu {
+                Some(lu) => lu,
+                None => lu.insert(SparseLuComplex::new(self.pattern)?),
+            };
+            if p.value.norm() == 0.0 {
+                let x = self.polish_zero(lu, sigma, p.vector);
+                let residual = self.residual(p.value, &x);
+                out.push(QepPair { value: p.value, vector: x, residual });
+            } else {
+                out.push(self.polish(lu, p.value, p.vector)?);
+            }
+        }
+        Ok(out)
+    }
+
     /// A rigid-body (λ = 0) vector, unit 2-norm, cleaned by inverse iteration with K + τM, τ = 10⁻³σ².
     ///
     /// Why: the first-order form leaves K·x at its own rounding, which with end inertias of 1e-6 kg·m² on a
@@ -137,16 +177,27 @@ impl Qep<'_> {
 
     /// All eigenvalues by the dense shift-inverted first-order form.
     fn dense_all(&self, sigma: f64) -> Result<Vec<(c64, Vec<c64>)>, ComputeError> {
-        let n = self.pattern.n();
-        let q: Vec<f64> =
-            (0..self.k.len()).map(|p| self.k[p] + sigma * self.c[p] + sigma * sigma * self.m[p]).collect();
-        let qd = self.pattern.to_dense(&q);
+        let (kd, cd, md) =
+            (self.pattern.to_dense(self.k), self.pattern.to_dense(self.c), self.pattern.to_dense(self.m));
+        dense_shift_invert(&kd, &cd, &md, sigma)
+    }
+}
+
+/// All eigenpairs of the dense QEP (λ²M + λC + K)x = 0 by its shift-inverted first-order form, balanced: the
+/// eigenvalues nearest σ get the smallest relative errors.
+pub(crate) fn dense_shift_invert(
+    kd: &Mat<f64>,
+    cd: &Mat<f64>,
+    md: &Mat<f64>,
+    sigma: f64,
+) -> Result<Vec<(c64, Vec<c64>)>, ComputeError> {
+    {
+        let n = kd.nrows();
+        let qd = Mat::<f64>::from_fn(n, n, |i, j| kd[(i, j)] + sigma * cd[(i, j)] + sigma * sigma * md[(i, j)]);
         let lu = qd.partial_piv_lu();
-        let cs: Vec<f64> = (0..self.c.len()).map(|p| self.c[p] + sigma * self.m[p]).collect();
-        let csd = self.pattern.to_dense(&cs);
-        let md = self.pattern.to_dense(self.m);
+        let csd = Mat::<f64>::from_fn(n, n, |i, j| cd[(i, j)] + sigma * md[(i, j)]);
         let s11 = -lu.solve(&csd);
-        let s12 = -lu.solve(&md);
+        let s12 = -lu.solve(md);
         if !(s11.norm_max().is_finite() && s12.norm_max().is_finite()) {
             return Err(ComputeError::Singular {
                 context: "damped modes: Q(σ) = K + σC + σ²M".into(),
@@ -176,7 +227,9 @@ impl Qep<'_> {
         }
         Ok(out)
     }
+}
 
+impl Qep<'_> {
     /// Arnoldi on S for the eigenvalues nearest σ.
     fn arnoldi(&self, sigma: f64, pairs: usize) -> Result<Vec<(c64, Vec<c64>)>, ComputeError> {
         let n = self.pattern.n();

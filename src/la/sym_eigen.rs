@@ -31,7 +31,7 @@
 //! spectral transformation Lanczos method", Math. Comp. 35; Higham & Higham (1998), "Structured backward error
 //! and condition of generalized eigenvalue problems", SIAM J. Matrix Anal. Appl. 20.
 
-use super::{Pattern, SparseLuReal, dense};
+use super::{Pattern, SparseLdltReal, SparseLuReal, dense};
 use crate::error::ComputeError;
 use faer::{Mat, Par, Side};
 
@@ -79,10 +79,24 @@ pub fn lowest(
     count: usize,
     elements: Option<&Elementwise<'_>>,
 ) -> Result<Vec<SymPair>, ComputeError> {
+    Ok(lowest_with_extra(pattern, k, m, count, 0, elements)?.0)
+}
+
+/// [`lowest`], and besides the `count` checked pairs the vectors of the next `extra` Ritz pairs as they come
+/// (not converged to the tolerance, not refined): a trial subspace for the damped modes, at no extra solve.
+pub fn lowest_with_extra(
+    pattern: &Pattern,
+    k: &[f64],
+    m: &[f64],
+    count: usize,
+    extra: usize,
+    elements: Option<&Elementwise<'_>>,
+) -> Result<(Vec<SymPair>, Vec<Vec<f64>>), ComputeError> {
     let n = pattern.n();
     let count = count.min(n);
+    let extra = extra.min(n - count);
     if count == 0 {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), Vec::new()));
     }
     // Symmetric diagonal scaling by M (K_s = DKD, M_s = DMD, D = diag(m_ii)^-1/2, x = Dy): the same eigenvalues,
     // but every DOF gets unit inertia, so the LU's pivoting compares like with like, a random start vector has
@@ -99,18 +113,19 @@ pub fn lowest(
     });
     let shifted = Shifted { pattern, k: &ks, m: &ms, elements: scaled_apply.as_ref().map(|f| f as &Apply<'_>) };
     let scaled = if n <= DENSE_LIMIT {
-        dense_lowest(&shifted, sigma, count)?
+        dense_lowest(&shifted, sigma, count + extra)?
     } else {
-        lanczos_lowest(&shifted, sigma, count, None)?.into_iter().map(|p| p.vector).collect()
+        lanczos_lowest(&shifted, sigma, count, extra, None)?.into_iter().map(|p| p.vector).collect()
     };
-    let vectors: Vec<Vec<f64>> =
+    let mut vectors: Vec<Vec<f64>> =
         scaled.into_iter().map(|y| y.iter().zip(&d).map(|(yi, di)| yi * di).collect()).collect();
+    let extras = vectors.split_off(count.min(vectors.len()));
     let pencil = Pencil { pattern, k, m, elements, knorm: pattern.frobenius(k).max(f64::MIN_POSITIVE) };
     let mut pairs: Vec<SymPair> = vectors.into_iter().map(|x| pencil.pair(x)).collect();
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
     pencil.refine(&mut pairs, sigma)?;
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
-    Ok(pairs)
+    Ok((pairs, extras))
 }
 
 /// K, M and what is needed to turn a vector into a checked pair.
@@ -172,7 +187,7 @@ impl Pencil<'_, '_> {
     /// misses the tolerance, the rigid-body-like ones), stops when the correction grows (no convergence), and
     /// replaces the start only if its residual is not worse.
     fn refine(&self, pairs: &mut [SymPair], sigma: f64) -> Result<(), ComputeError> {
-        let mut lu = SparseLuReal::new(self.pattern)?;
+        let mut lu = Shifts { ldlt: SparseLdltReal::new(self.pattern)?, lu: None, pattern: self.pattern };
         for i in 0..pairs.len() {
             let rigid = pairs[i].value <= 1e-8 * sigma;
             if rigid && pairs[i].residual <= REFINE_ABOVE {
@@ -231,7 +246,7 @@ impl Pencil<'_, '_> {
 
     /// Olsen's correction t = −A⁻¹r + εA⁻¹Mx with A = K − λM (assembled), ε such that xᵀMt = 0; `None` when no
     /// shift near λ gives a finite solve.
-    fn correction(&self, lu: &mut SparseLuReal, pair: &SymPair, sigma: f64) -> Option<Vec<f64>> {
+    fn correction(&self, lu: &mut Shifts<'_>, pair: &SymPair, sigma: f64) -> Option<Vec<f64>> {
         let (s, x) = (pair.value, &pair.vector);
         let r = self.residual_vector(s, x);
         let mx = matvec(self.pattern, self.m, x);
@@ -239,12 +254,10 @@ impl Pencil<'_, '_> {
         // a rigid-body mode) is moved just below s; the correction is insensitive to the shift to first order.
         for shift in [s, s - 1e-10 * s.abs().max(sigma), s - 1e-6 * s.abs().max(sigma)] {
             let values: Vec<f64> = self.k.iter().zip(self.m).map(|(kk, mm)| kk - shift * mm).collect();
-            if lu.factor(&values).is_err() {
-                continue;
-            }
+            let Ok(which) = lu.factor(&values) else { continue };
             let mut a = r.clone();
             let mut b = mx.clone();
-            if lu.solve_in_place(&mut a).is_err() || lu.solve_in_place(&mut b).is_err() {
+            if lu.solve_in_place(&which, &mut a).is_err() || lu.solve_in_place(&which, &mut b).is_err() {
                 continue;
             }
             let (xma, xmb) = (dot(&mx, &a), dot(&mx, &b));
@@ -261,6 +274,41 @@ impl Pencil<'_, '_> {
     }
 }
 
+/// Factorisations of K − sM for the refinement: the symmetric LDLᵀ (symbolic analysis once), the pivoting LU
+/// (built on first need) when a pivot of the LDLᵀ fails.
+struct Shifts<'p> {
+    ldlt: SparseLdltReal,
+    lu: Option<SparseLuReal>,
+    pattern: &'p Pattern,
+}
+
+/// The factorisation that [`Shifts::factor`] produced.
+enum Factored {
+    Ldlt,
+    Lu,
+}
+
+impl Shifts<'_> {
+    fn factor(&mut self, values: &[f64]) -> Result<Factored, ComputeError> {
+        if self.ldlt.factor(values).is_ok() {
+            return Ok(Factored::Ldlt);
+        }
+        let lu = match &mut self.lu {
+            Some(lu) => lu,
+            None => self.lu.insert(SparseLuReal::new(self.pattern)?),
+        };
+        lu.factor(values)?;
+        Ok(Factored::Lu)
+    }
+
+    fn solve_in_place(&mut self, which: &Factored, b: &mut [f64]) -> Result<(), ComputeError> {
+        match (which, &mut self.lu) {
+            (Factored::Lu, Some(lu)) => lu.solve_in_place(b),
+            _ => self.ldlt.solve_in_place(b),
+        }
+    }
+}
+
 /// σ > 0 from the scale of the spectrum: a fifth of the lowest non-zero eigenvalue.
 ///
 /// The shift-inverted operator's eigenvalues μ = 1/(λ + σ) carry an absolute error ε·max μ = ε/σ, a relative
@@ -272,7 +320,7 @@ fn spectral_shift(pattern: &Pattern, k: &[f64], m: &[f64], count: usize) -> Resu
     // the assembled values suffice for the scale of the spectrum
     let plain = Shifted { pattern, k, m, elements: None };
     for _ in 0..4 {
-        let probe = lanczos_lowest(&plain, sigma, count.max(4).min(pattern.n()), Some(40))?;
+        let probe = lanczos_lowest(&plain, sigma, count.max(4).min(pattern.n()), 0, Some(20))?;
         // rigid-body Ritz values are 0 to about ε·σ
         let first = probe.iter().map(|p| p.value).filter(|&v| v > 1e-8 * sigma).fold(f64::INFINITY, f64::min);
         if !first.is_finite() {
@@ -633,10 +681,12 @@ const CORRECT_ABOVE: f64 = 1e-8;
 const CG_STEPS: usize = 200;
 
 /// Lanczos on (K + σM)⁻¹M; with `probe = Some(steps)` it stops after that many steps, converged or not.
+/// Returns the `count` wanted Ritz pairs, converged, and the next `extra` ones as they are.
 fn lanczos_lowest(
     sh: &Shifted<'_>,
     sigma: f64,
     count: usize,
+    extra: usize,
     probe: Option<usize>,
 ) -> Result<Vec<SymPair>, ComputeError> {
     let (pattern, m) = (sh.pattern, sh.m);
@@ -651,32 +701,30 @@ fn lanczos_lowest(
     };
     let mut rng = dense::XorShift::new(0x9e37_79b9_7f4a_7c15);
     let max_steps = probe.unwrap_or(n).min(n);
-    let mut basis: Vec<Vec<f64>> = Vec::new();
-    let mut mbasis: Vec<Vec<f64>> = Vec::new();
+    // the Lanczos vectors and their M-products, column-major n × steps: the reorthogonalisation and the Ritz
+    // vectors are then matrix–vector and matrix–matrix products (vectorised), not loops of dot products
+    let mut basis = Basis::new(n);
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     // the caller scales M to a unit diagonal, so a plain random start has M-weight on every DOF
     let mut v = rng.vector(n);
-    m_orthonormalise(pattern, m, &basis, &mbasis, &mut v);
+    m_orthonormalise(pattern, m, &basis, &mut v);
     let tol = 1e-13;
-    let mut check_at = if probe.is_some() { max_steps } else { (2 * count + 20).min(max_steps) };
+    // shift-invert separates the wanted values well: first look after count + 20 steps, then every tenth
+    let mut check_at = if probe.is_some() { max_steps } else { (count + 20).min(max_steps) };
     loop {
         let mv = matvec(pattern, m, &v);
-        basis.push(v.clone());
-        mbasis.push(mv.clone());
+        basis.push(&v, &mv);
         let mut w = op(&v, &mut lu)?;
         let a = dot(&mv, &w);
         alpha.push(a);
         // full reorthogonalisation, twice (classical Gram–Schmidt in the M inner product)
         for _ in 0..2 {
-            for (b, mb) in basis.iter().zip(&mbasis) {
-                let h = dot(mb, &w);
-                w.iter_mut().zip(b).for_each(|(wi, bi)| *wi -= h * bi);
-            }
+            basis.orthogonalise(&mut w);
         }
         let mw = matvec(pattern, m, &w);
         let bnorm = dot(&w, &mw).max(0.0).sqrt();
         let scale = alpha.iter().fold(0.0f64, |s, x| s.max(x.abs()));
-        let steps = basis.len();
+        let steps = basis.steps;
         let breakdown = bnorm <= 1e-14 * scale;
         if steps >= check_at || steps == max_steps {
             let (theta, s) = tridiagonal_eigen(&alpha, &beta)?;
@@ -686,24 +734,40 @@ fn lanczos_lowest(
             let wanted = &order[..count.min(steps)];
             let converged = wanted.iter().all(|&i| bnorm * s[(steps - 1, i)].abs() <= tol * theta[i].abs());
             if (converged && wanted.len() == count) || steps == max_steps {
-                let mut out = Vec::with_capacity(count);
-                for &i in wanted {
-                    let mut x = vec![0.0; n];
-                    for (jj, b) in basis.iter().enumerate() {
-                        let c = s[(jj, i)];
-                        x.iter_mut().zip(b).for_each(|(xi, bi)| *xi += c * bi);
-                    }
+                if probe.is_some() {
+                    // a probe wants the scale of the spectrum: values only, no Ritz vectors (n·steps each)
+                    return Ok(wanted
+                        .iter()
+                        .map(|&i| SymPair { value: 1.0 / theta[i] - sigma, vector: Vec::new(), residual: 0.0 })
+                        .collect());
+                }
+                let chosen = &order[..(count + extra).min(steps)];
+                // X = B·S for the chosen Ritz vectors, one product (B is read once)
+                let sc = Mat::<f64>::from_fn(steps, chosen.len(), |r, c| s[(r, chosen[c])]);
+                let mut xs = Mat::<f64>::zeros(n, chosen.len());
+                faer::linalg::matmul::matmul(
+                    xs.as_mut(),
+                    faer::Accum::Replace,
+                    basis.vectors(),
+                    sc.as_ref(),
+                    1.0,
+                    Par::Seq,
+                );
+                drop(basis);
+                let mut out = Vec::with_capacity(chosen.len());
+                for (c, &i) in chosen.iter().enumerate() {
+                    let x = (0..n).map(|r| xs[(r, c)]).collect();
                     out.push(SymPair { value: 1.0 / theta[i] - sigma, vector: x, residual: 0.0 });
                 }
                 return Ok(out);
             }
-            check_at = (steps + 10 + steps / 4).min(max_steps);
+            check_at = (steps + 10).min(max_steps);
         }
         if breakdown {
             // invariant subspace found: continue with a fresh direction orthogonal to the basis
             beta.push(0.0);
             let mut fresh = rng.vector(n);
-            m_orthonormalise(pattern, m, &basis, &mbasis, &mut fresh);
+            m_orthonormalise(pattern, m, &basis, &mut fresh);
             v = fresh;
         } else {
             beta.push(bnorm);
@@ -718,7 +782,7 @@ fn lanczos_lowest(
 /// Why Cholesky first: its rounding errors are small relative to √(a_ii a_jj) entry by entry (invariant under
 /// diagonal scaling), so the soft DOFs of a train whose stiffnesses and inertias span many decades keep their
 /// digits; the pivoting LU compares entries across DOFs of very different scale and can lose all of them.
-enum ShiftedSolver {
+pub(crate) enum ShiftedSolver {
     Cholesky(faer::sparse::linalg::solvers::Llt<usize, f64>, usize),
     Lu(Box<SparseLuReal>),
 }
@@ -726,7 +790,7 @@ enum ShiftedSolver {
 impl ShiftedSolver {
     /// The solver and the shift it holds: K's rounding (k_ii = Σ k_e) makes K + σM indefinite when σM is below
     /// ε|K| (a free train), so σ is raised tenfold until the Cholesky exists; a higher σ only slows Lanczos.
-    fn new(pattern: &Pattern, k: &[f64], m: &[f64], sigma: f64) -> Result<(f64, Self), ComputeError> {
+    pub(crate) fn new(pattern: &Pattern, k: &[f64], m: &[f64], sigma: f64) -> Result<(f64, Self), ComputeError> {
         let sym = pattern.symbolic();
         let mut s = sigma;
         for _ in 0..12 {
@@ -743,7 +807,7 @@ impl ShiftedSolver {
         Ok((sigma, ShiftedSolver::Lu(Box::new(lu))))
     }
 
-    fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), ComputeError> {
+    pub(crate) fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), ComputeError> {
         match self {
             ShiftedSolver::Cholesky(llt, n) => {
                 use faer::prelude::Solve;
@@ -762,12 +826,46 @@ impl ShiftedSolver {
     }
 }
 
-fn m_orthonormalise(pattern: &Pattern, m: &[f64], basis: &[Vec<f64>], mbasis: &[Vec<f64>], v: &mut [f64]) {
-    for _ in 0..2 {
-        for (b, mb) in basis.iter().zip(mbasis) {
-            let h = dot(mb, v);
-            v.iter_mut().zip(b).for_each(|(vi, bi)| *vi -= h * bi);
+/// Lanczos vectors B and M·B, column-major n × steps.
+struct Basis {
+    n: usize,
+    steps: usize,
+    b: Vec<f64>,
+    mb: Vec<f64>,
+}
+
+impl Basis {
+    fn new(n: usize) -> Self {
+        Basis { n, steps: 0, b: Vec::new(), mb: Vec::new() }
+    }
+
+    fn push(&mut self, v: &[f64], mv: &[f64]) {
+        self.b.extend_from_slice(v);
+        self.mb.extend_from_slice(mv);
+        self.steps += 1;
+    }
+
+    fn vectors(&self) -> faer::MatRef<'_, f64> {
+        faer::MatRef::from_column_major_slice(&self.b, self.n, self.steps)
+    }
+
+    /// w ← w − B(MB)ᵀw: one classical Gram–Schmidt pass in the M inner product.
+    fn orthogonalise(&self, w: &mut [f64]) {
+        if self.steps == 0 {
+            return;
         }
+        let mb = faer::MatRef::from_column_major_slice(&self.mb, self.n, self.steps);
+        let mut h = Mat::<f64>::zeros(self.steps, 1);
+        let wr = faer::MatRef::from_column_major_slice(w, self.n, 1);
+        faer::linalg::matmul::matmul(h.as_mut(), faer::Accum::Replace, mb.transpose(), wr, 1.0, Par::Seq);
+        let wm = faer::MatMut::from_column_major_slice_mut(w, self.n, 1);
+        faer::linalg::matmul::matmul(wm, faer::Accum::Add, self.vectors(), h.as_ref(), -1.0, Par::Seq);
+    }
+}
+
+fn m_orthonormalise(pattern: &Pattern, m: &[f64], basis: &Basis, v: &mut [f64]) {
+    for _ in 0..2 {
+        basis.orthogonalise(v);
     }
     let mv = matvec(pattern, m, v);
     let s = 1.0 / dot(v, &mv).sqrt();

@@ -106,24 +106,40 @@ pub struct Modes {
 /// Undamped and damped modes of an assembly.
 pub fn modes(asm: &Assembly, opts: &ModeOptions) -> Result<Modes, ComputeError> {
     let count = opts.count.unwrap_or_else(|| default_count(asm)).min(asm.n());
-    let undamped = undamped_modes(asm, count, opts)?;
+    // the damped route projects onto the undamped modes: the Ritz vectors beyond `count` (as many again, up to
+    // 40 more) widen its subspace at no extra solve
+    let extra = if asm.n() > crate::la::qep::DENSE_LIMIT { count.clamp(4, 40) } else { 0 };
+    let (undamped, extra_vectors) = undamped_with_extra(asm, count, extra, opts)?;
     let pairs = count.min(asm.n());
-    let (damped, real_eigenvalues) = damped_modes(asm, pairs, &undamped, opts)?;
+    let (damped, real_eigenvalues) = damped_from_basis(asm, pairs, &undamped, &extra_vectors, opts)?;
     Ok(Modes { speed: opts.speed, undamped, damped, real_eigenvalues, residual_tolerance: opts.residual_tolerance })
 }
 
 /// The `count` lowest undamped modes (rigid-body modes included and flagged).
 pub fn undamped_modes(asm: &Assembly, count: usize, opts: &ModeOptions) -> Result<Vec<UndampedMode>, ComputeError> {
+    Ok(undamped_with_extra(asm, count, 0, opts)?.0)
+}
+
+/// [`undamped_modes`] and the DOF vectors of the next `extra` Ritz pairs (unchecked, for a trial subspace).
+fn undamped_with_extra(
+    asm: &Assembly,
+    count: usize,
+    extra: usize,
+    opts: &ModeOptions,
+) -> Result<(Vec<UndampedMode>, Vec<Vec<f64>>), ComputeError> {
     let pattern = &asm.pattern;
     let count = count.min(asm.n());
-    let solve = |omega: f64, want: usize| -> Result<Vec<sym_eigen::SymPair>, ComputeError> {
+    let solve_with = |omega: f64, want: usize, extra: usize| {
         let (k, _) = asm.stiffness_damping(opts.speed, omega);
         let energy = |q: &[f64]| asm.strain_energy(omega, q);
         let apply = |q: &[f64]| asm.stiffness_times(omega, q);
         let elements = sym_eigen::Elementwise { energy: &energy, apply: &apply };
-        sym_eigen::lowest(pattern, &k, asm.mass(), want, Some(&elements))
+        sym_eigen::lowest_with_extra(pattern, &k, asm.mass(), want, extra, Some(&elements))
     };
-    let base = solve(0.0, count)?;
+    let solve = |omega: f64, want: usize| -> Result<Vec<sym_eigen::SymPair>, ComputeError> {
+        Ok(solve_with(omega, want, 0)?.0)
+    };
+    let (base, extra_vectors) = solve_with(0.0, count, extra)?;
     let mut out = Vec::with_capacity(count);
     let flexible_scale = base.iter().skip(asm.rigid_modes).map(|p| p.value).find(|v| *v > 0.0).unwrap_or(1.0);
     for (j, pair) in base.into_iter().enumerate() {
@@ -194,7 +210,7 @@ pub fn undamped_modes(asm: &Assembly, count: usize, opts: &ModeOptions) -> Resul
             iterations,
         });
     }
-    Ok(out)
+    Ok((out, extra_vectors))
 }
 
 /// Fixed point ω = Im λ(ω) by polishing one pair with the couplings re-evaluated at each ω; `None` when it
@@ -264,18 +280,46 @@ fn damped_shift(asm: &Assembly, undamped: &[UndampedMode], opts: &ModeOptions) -
 }
 
 /// The `pairs` lowest damped pairs and the real eigenvalues.
+///
+/// Large models (n > [`crate::la::qep::DENSE_LIMIT`]) project the quadratic problem onto the undamped modes
+/// ([`Qep::nearest_from`]); the Arnoldi route remains the fallback.
 pub fn damped_modes(
     asm: &Assembly,
     pairs: usize,
     undamped: &[UndampedMode],
     opts: &ModeOptions,
 ) -> Result<(Vec<DampedMode>, Vec<f64>), ComputeError> {
+    damped_from_basis(asm, pairs, undamped, &[], opts)
+}
+
+/// [`damped_modes`] with `extra` trial vectors beside the undamped modes' (the next Ritz vectors).
+fn damped_from_basis(
+    asm: &Assembly,
+    pairs: usize,
+    undamped: &[UndampedMode],
+    extra: &[Vec<f64>],
+    opts: &ModeOptions,
+) -> Result<(Vec<DampedMode>, Vec<f64>), ComputeError> {
     let sigma = damped_shift(asm, undamped, opts)?;
     let pattern: &Pattern = &asm.pattern;
-    let solve = |omega: f64, want: usize| {
+    let start: Vec<Vec<f64>> = undamped.iter().map(|u| u.vector.clone()).chain(extra.iter().cloned()).collect();
+    // one symmetric positive definite factorisation K + τM, τ = σ², preconditions every expansion of every
+    // pair at every frequency (the stiffness at the first flexible mode suffices for a preconditioner)
+    let projected = asm.n() > crate::la::qep::DENSE_LIMIT && undamped.iter().any(|u| !u.rigid);
+    let mut precondition = if projected {
+        let first = undamped.iter().find(|m| !m.rigid).map_or(0.0, |m| m.omega);
+        let (k, _) = asm.stiffness_damping(opts.speed, first);
+        Some(sym_eigen::ShiftedSolver::new(pattern, &k, asm.mass(), sigma * sigma)?.1)
+    } else {
+        None
+    };
+    let mut solve = |omega: f64, want: usize| {
         let (k, c) = asm.stiffness_damping(opts.speed, omega);
         let qep = Qep { pattern, k: &k, c: &c, m: asm.mass() };
-        qep.nearest(sigma, want)
+        match precondition.as_mut() {
+            Some(p) => qep.nearest_from(sigma, want, &start, &mut |z| p.solve_in_place(z)),
+            None => qep.nearest(sigma, want),
+        }
     };
     let split = |all: Vec<crate::la::qep::QepPair>| {
         let mut complex: Vec<_> = all.iter().filter(|p| p.value.im > 0.0).cloned().collect();
