@@ -1,0 +1,126 @@
+//! The lowest modes of large models (issue 12): free-free chains of 10 000 and 100 000 inertias against the
+//! closed form, and the damped eigenvalues of a non-proportionally damped 2 000-inertia chain against the dense
+//! quadratic eigenproblem of the same matrices (an independent code path: faer's dense eigenvalues of the
+//! first-order companion form).
+
+use faer::{Mat, c64};
+use torvib::assembly::Assembly;
+use torvib::linear::modes::undamped_modes;
+use torvib::linear::{ModeOptions, modes};
+use torvib::model::Model;
+
+/// A free-free chain of `n` inertias `j` [kg·m²] joined by `n − 1` shafts `k` [N·m/rad]; with `damped`, distinct
+/// absolute dampers 0.5–0.7 N·m·s/rad and relative dampers 20–32 N·m·s/rad (a pattern of periods 3 and 5, so C
+/// is not a combination of K and M).
+fn chain(n: usize, j: f64, k: f64, damped: bool) -> Assembly {
+    let mut t = format!("name = 'chain {n}'\n");
+    for i in 0..n {
+        let c = if damped { 0.5 + 0.1 * (i % 3) as f64 } else { 0.0 };
+        t += &format!("[[inertia]]\nname = 'n{i}'\ninertia = {j}\ndamping = {c}\n");
+    }
+    for i in 0..n - 1 {
+        let c = if damped { 20.0 + 3.0 * (i % 5) as f64 } else { 0.0 };
+        t += &format!("[[shaft]]\nname = 's{i}'\nfrom = 'n{i}'\nto = 'n{}'\nstiffness = {k}\ndamping = {c}\n", i + 1);
+    }
+    Assembly::new(&Model::from_toml(&t, "chain.toml").unwrap_or_else(|e| panic!("{e}")))
+}
+
+/// ω_j = 2√(k/J)·sin(jπ/(2N)), j = 0 … N−1: the eigenvalues of the free-free chain's tridiagonal K/J
+/// (the discrete string with free ends; e.g. Strang, *Computational Science and Engineering* (2007), §1.5,
+/// the matrix B with eigenvalues 2 − 2cos(jπ/N)) [rad/s].
+fn closed_form(n: usize, j: f64, k: f64, mode: usize) -> f64 {
+    2.0 * (k / j).sqrt() * (mode as f64 * std::f64::consts::PI / (2.0 * n as f64)).sin()
+}
+
+fn assert_chain_modes_match_closed_form(n: usize, count: usize) {
+    let (j, k) = (10.0, 1.0e6);
+    let asm = chain(n, j, k, false);
+    let found = undamped_modes(&asm, count, &ModeOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(found.len(), count);
+    assert!(found[0].rigid && found[0].omega == 0.0, "the rigid-body mode comes first");
+    for (mode, m) in found.iter().enumerate() {
+        assert!(m.residual <= 1e-10, "n = {n}, mode {mode}: residual {:e}", m.residual);
+        if mode == 0 {
+            continue;
+        }
+        let exact = closed_form(n, j, k, mode);
+        assert!(
+            (m.omega - exact).abs() <= 1e-9 * exact,
+            "n = {n}, mode {mode}: {} rad/s against {exact} rad/s (relative {:e})",
+            m.omega,
+            (m.omega - exact).abs() / exact
+        );
+    }
+}
+
+#[test]
+fn free_free_chain_of_10000_inertias_lowest_30_modes_equal_the_closed_form_to_1e9() {
+    assert_chain_modes_match_closed_form(10_000, 30);
+}
+
+#[test]
+fn free_free_chain_of_100000_inertias_lowest_12_modes_equal_the_closed_form_to_1e9() {
+    assert_chain_modes_match_closed_form(100_000, 12);
+}
+
+/// Every eigenvalue of λ²M + λC + K from the dense 2n × 2n companion form [[0, I], [−M⁻¹K, −M⁻¹C]]
+/// (lumped, diagonal M) [1/s].
+fn dense_qep_eigenvalues(asm: &Assembly) -> Vec<c64> {
+    let (k, c) = asm.stiffness_damping(0.0, 0.0);
+    let p = &asm.pattern;
+    let (kd, cd, md) = (p.to_dense(&k), p.to_dense(&c), p.to_dense(asm.mass()));
+    let n = kd.nrows();
+    for jj in 0..n {
+        for i in 0..n {
+            assert!(i == jj || md[(i, jj)] == 0.0, "lumped M expected");
+        }
+    }
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |r, col| match (r < n, col < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(col - n == r)),
+        (false, true) => -kd[(r - n, col)] / md[(r - n, r - n)],
+        (false, false) => -cd[(r - n, col - n)] / md[(r - n, r - n)],
+    });
+    a.eigenvalues().unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+#[test]
+fn damped_chain_of_2000_inertias_non_proportional_equals_the_dense_qep_to_1e9() {
+    let n = 2000;
+    let asm = chain(n, 10.0, 1.0e6, true);
+    let count = 20;
+    let r =
+        modes(&asm, &ModeOptions { count: Some(count), ..ModeOptions::default() }).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.damped.len(), count);
+    for m in &r.damped {
+        assert!(m.residual <= 1e-10, "damped residual {:e}", m.residual);
+    }
+    let dense = dense_qep_eigenvalues(&asm);
+    // the dense problem's pairs with Im λ > 0, by frequency: the sparse route must give the lowest ones
+    let mut upper: Vec<c64> = dense.iter().copied().filter(|l| l.im > 1e-8 * l.norm()).collect();
+    upper.sort_by(|a, b| a.im.total_cmp(&b.im));
+    for (i, m) in r.damped.iter().enumerate() {
+        let want = upper[i];
+        let rel = (m.eigenvalue - want).norm() / want.norm();
+        assert!(rel <= 1e-9, "pair {}: {:?} against the dense {:?} (relative {rel:e})", i + 1, m.eigenvalue, want);
+    }
+    // the real eigenvalues: the rigid-body zero and the decay of the whole train on its absolute dampers,
+    // −Σc_i/ΣJ_i = −1199.9/20000 to first order (the coupling to the flexible modes moves it by ~3e-10 relative:
+    // 2.0e-11 1/s at 1 000, 10 000 and 2 000 inertias alike). The dense eigenvalues' absolute error is about
+    // ε‖A‖ = 2.2e-16 · 4e5 ≈ 1e-10 1/s, 1.5e-9 of this small value: it is checked to 5e-9 there, and to 1e-8
+    // against the first-order value
+    let mut real: Vec<f64> = dense.iter().filter(|l| l.im.abs() <= 1e-8 * l.norm().max(1e-300)).map(|l| l.re).collect();
+    real.sort_by(|a, b| b.total_cmp(a));
+    assert_eq!(r.real_eigenvalues.len(), 2);
+    assert!(
+        r.real_eigenvalues[0].abs() <= 1e-12 && real[0].abs() <= 1e-9,
+        "{:?} / {:?}",
+        r.real_eigenvalues,
+        &real[..2]
+    );
+    let first_order = -1199.9 / 20000.0;
+    let rel0 = (r.real_eigenvalues[1] - first_order).abs() / first_order.abs();
+    assert!(rel0 <= 1e-8, "decay rate {} against −Σc/ΣJ = {first_order} (relative {rel0:e})", r.real_eigenvalues[1]);
+    let rel = (r.real_eigenvalues[1] - real[1]).abs() / real[1].abs();
+    assert!(rel <= 5e-9, "decay rate {} against the dense {} (relative {rel:e})", r.real_eigenvalues[1], real[1]);
+}
