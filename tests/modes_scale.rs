@@ -124,3 +124,31 @@ fn damped_chain_of_2000_inertias_non_proportional_equals_the_dense_qep_to_1e9() 
     let rel = (r.real_eigenvalues[1] - real[1]).abs() / real[1].abs();
     assert!(rel <= 5e-9, "decay rate {} against the dense {} (relative {rel:e})", r.real_eigenvalues[1], real[1]);
 }
+
+/// The 1 000 000-inertia chain (issue 12 target: under 60 s and 4 GB for 30 + 30 modes): built in process (the
+/// TOML of such a chain is 143 MiB, above the CLI's 64 MiB input limit). Ignored: minutes on a loaded machine;
+/// run with `cargo test --release --test modes_scale -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn chain_of_1000000_inertias_30_undamped_and_30_damped_modes_with_residuals_and_closed_form() {
+    let n = 1_000_000;
+    let mut b = Model::builder("chain 1e6");
+    for i in 0..n {
+        b = b.damped_node(format!("n{i}"), 10.0, 0.5 + 0.1 * (i % 3) as f64);
+    }
+    for i in 0..n - 1 {
+        b = b.damped_shaft(format!("s{i}"), format!("n{i}"), format!("n{}", i + 1), 1.0e6, 20.0 + 3.0 * (i % 5) as f64);
+    }
+    let started = std::time::Instant::now();
+    let asm = Assembly::new(&b.build().unwrap_or_else(|e| panic!("{e}")));
+    let assembled = started.elapsed();
+    let r = modes(&asm, &ModeOptions { count: Some(30), ..ModeOptions::default() }).unwrap_or_else(|e| panic!("{e}"));
+    println!("1e6 chain: assembly {assembled:?}, modes {:?}", started.elapsed() - assembled);
+    assert_eq!((r.undamped.len(), r.damped.len()), (30, 30));
+    for (mode, m) in r.undamped.iter().enumerate().skip(1) {
+        assert!(m.residual <= 1e-10);
+        let exact = closed_form(n, 10.0, 1.0e6, mode);
+        assert!((m.omega - exact).abs() <= 1e-9 * exact, "mode {mode}: {} vs {exact}", m.omega);
+    }
+    assert!(r.damped.iter().all(|m| m.residual <= 1e-10));
+}
