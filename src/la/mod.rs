@@ -3,12 +3,16 @@
 
 mod ldlt;
 mod pattern;
+mod sparse_ldlt;
 mod sparse_lu;
 
 pub use ldlt::SymmetricLdlt;
 pub use pattern::Pattern;
+pub use sparse_ldlt::SparseLdltReal;
 pub use sparse_lu::{SparseLuComplex, SparseLuReal};
 pub mod dense;
 pub mod qep;
+mod qep_projected;
+pub use qep_projected::Precondition;
 pub mod quadrature;
 pub mod sym_eigen;
