@@ -610,10 +610,16 @@ impl Shifted<'_> {
         Ok((r, y))
     }
 
-    /// Whether the assembled values misrepresent the elements' K + sM by more than [`CORRECT_ABOVE`]: the
-    /// relative correction of the assembled solve at two random vectors. A misrepresented soft direction holds
-    /// about 1/√n of a random vector and is then off by O(1), far above the threshold; a model whose assembled
-    /// values are faithful skips the corrections, which cost three solves and two products each.
+    /// Whether the assembled values misrepresent the elements' K + sM: at two random vectors, the correction of
+    /// the assembled solve by the elements' residual, P⁻¹(b − (K + sM)z), exceeds [`CORRECT_ABOVE`]·‖z‖ and
+    /// either [`ROUNDING_MARGIN`] times the correction by the assembled residual, P⁻¹(b − (K_a + sM)z), or
+    /// that correction exceeds [`ROUNDING_LIMIT`]·‖z‖. The latter is the solve's own rounding,
+    /// ≈ ε·κ(K + sM), which the elements' residual shows as much: without the comparison a
+    /// faithful but ill-conditioned pencil (a free chain of 10⁵ equal inertias, κ ≈ 10¹⁰) would count as
+    /// misrepresented, and its solves would be corrected at up to five times their cost for nothing the
+    /// Newton refinement does not do anyway. A misrepresented soft direction holds about 1/√n of a random
+    /// vector and is then off by O(1), far above both. A model whose assembled values are faithful skips the
+    /// corrections, which cost three solves and two products each.
     fn misrepresents(
         &self,
         s: f64,
@@ -628,8 +634,16 @@ impl Shifted<'_> {
             let mut z = b.clone();
             precondition(&mut z)?;
             let (_, y) = self.defect(s, &b, &z, precondition)?;
+            // the solve's own rounding: the same correction with the assembled values
+            let mut az = matvec(self.pattern, self.k, &z);
+            let mz = matvec(self.pattern, self.m, &z);
+            az.iter_mut().zip(&mz).for_each(|(a, m)| *a += s * m);
+            let mut rounding: Vec<f64> = b.iter().zip(&az).map(|(bi, ai)| bi - ai).collect();
+            precondition(&mut rounding)?;
             // a non-finite correction counts as a misrepresentation
-            let faithful = norm(&y) <= CORRECT_ABOVE * norm(&z);
+            let (y, rounding, z) = (norm(&y), norm(&rounding), norm(&z));
+            let faithful =
+                y <= CORRECT_ABOVE * z || (rounding <= ROUNDING_LIMIT * z && y <= ROUNDING_MARGIN * rounding);
             if !faithful {
                 return Ok(true);
             }
@@ -675,6 +689,16 @@ impl Shifted<'_> {
 /// Relative correction of an assembled solve above which the solves are corrected to the elements' K [-]:
 /// below it the Newton refinement of the pairs, which starts from such solves, converges anyway.
 const CORRECT_ABOVE: f64 = 1e-8;
+
+/// How many times the assembled solve's own rounding correction the elements' correction may be before the
+/// assembled values count as misrepresenting the elements' K [-]: both are ε·κ-sized when the values are
+/// faithful (they differ by rounding of the products), the elements' one O(1) when a soft spring is lost.
+const ROUNDING_MARGIN: f64 = 100.0;
+
+/// Largest own rounding ‖P⁻¹(b − (K_a + sM)z)‖/‖z‖ of the assembled solve at which a faithful pencil is solved
+/// without corrections [-]: Lanczos on an operator good to 1e-4 still finds every wanted pair, and the Newton
+/// refinement takes them to the elements' accuracy; beyond it the corrections run whatever the cause.
+const ROUNDING_LIMIT: f64 = 1e-4;
 
 /// Most conjugate-gradient steps of one corrected solve: the soft directions that the assembled K misrepresents
 /// cost about one step each [-].
