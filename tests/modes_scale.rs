@@ -152,3 +152,33 @@ fn chain_of_1000000_inertias_30_undamped_and_30_damped_modes_with_residuals_and_
     }
     assert!(r.damped.iter().all(|m| m.residual <= 1e-10));
 }
+
+#[test]
+fn relative_dampers_only_give_the_closed_form_damped_pairs_and_an_exact_double_zero() {
+    // A free chain with equal relative dampers c only: C = (c/k)·K, so the damped pairs are the undamped modes'
+    // λ_j = −cμ_j/(2J) ± i·√(kμ_j/J − (cμ_j/(2J))²), μ_j = 4 sin²(jπ/(2N)) (the closed form above with
+    // proportional damping), and the rigid-body mode is a defective double zero (λ = 0 twice, one eigenvector).
+    // Rounding splits that zero into a wandering pair ±√ε·ω; it must be reported as the double zero, not as a
+    // spurious pair (the Arnoldi route gave ±2.9e-6 rad/s, one of them unstable-looking, at 10 000 inertias).
+    let (n, j, k, c) = (2_000usize, 10.0, 1.0e6, 10.0);
+    let mut t = format!("name = 'chain {n}'\n");
+    for i in 0..n {
+        t += &format!("[[inertia]]\nname = 'n{i}'\ninertia = {j}\n");
+    }
+    for i in 0..n - 1 {
+        t += &format!("[[shaft]]\nname = 's{i}'\nfrom = 'n{i}'\nto = 'n{}'\nstiffness = {k}\ndamping = {c}\n", i + 1);
+    }
+    let asm = Assembly::new(&Model::from_toml(&t, "chain.toml").unwrap_or_else(|e| panic!("{e}")));
+    let r = modes(&asm, &ModeOptions { count: Some(20), ..ModeOptions::default() }).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.real_eigenvalues, vec![0.0, 0.0], "the rigid-body double zero, exactly");
+    assert!(r.damped.len() >= 19);
+    for (i, m) in r.damped.iter().enumerate() {
+        let mode = i + 1;
+        let mu = 4.0 * (mode as f64 * std::f64::consts::PI / (2.0 * n as f64)).sin().powi(2);
+        let re = -c * mu / (2.0 * j);
+        let exact = c64::new(re, (k * mu / j - re * re).sqrt());
+        let err = (m.eigenvalue - exact).norm() / exact.norm();
+        assert!(m.residual <= 1e-10, "pair {mode}: residual {:e}", m.residual);
+        assert!(err <= 1e-9, "pair {mode}: {} against {exact} (relative {err:e})", m.eigenvalue);
+    }
+}

@@ -209,7 +209,8 @@ impl Qep<'_> {
         let mut previous: Vec<(c64, f64)> = Vec::new();
         for round in 0..=MAX_ROUNDS {
             let ritz = dense_shift_invert(&sub.kp, &sub.cp, &sub.mp, sigma)?;
-            let Some(chosen) = choose(ritz, sigma, pairs) else {
+            let zero = zero_radius(&sub, sigma);
+            let Some(chosen) = choose(ritz, sigma, pairs, zero) else {
                 if round == MAX_ROUNDS || sub.dim >= MAX_DIM {
                     return Ok(None);
                 }
@@ -224,7 +225,6 @@ impl Qep<'_> {
                 }
                 continue;
             };
-            let zero = 1e-6 * sigma.abs();
             // each value's move since the last round, from the nearest previous value (∞ in the first round)
             let moves: Vec<f64> = chosen
                 .iter()
@@ -317,8 +317,21 @@ fn select_all(ritz: &[(c64, Vec<c64>)]) -> Vec<Chosen> {
 /// The selection of [`Qep::nearest`]: classify (rigid-body zero, real, one of a conjugate pair), sort by the
 /// distance to σ, take pairs until `pairs` complex ones and every real one within their radius. `None` when
 /// fewer than `pairs` complex pairs exist.
-fn choose(ritz: Vec<(c64, Vec<c64>)>, sigma: f64, pairs: usize) -> Option<Vec<Chosen>> {
-    let zero = 1e-6 * sigma.abs();
+/// The radius within which a Ritz value counts as the rigid-body zero [rad/s]: 10⁻⁶·|σ|, or the split of a
+/// defective double zero by the rounding of the projected matrices, ≈ √ε·ω_max with ω_max² the largest
+/// projected stiffness per unit mass (the basis is M-orthonormal), with a margin of 8, when that is larger.
+///
+/// Why: a free train with relative dampers only has λ = 0 twice with one eigenvector (a Jordan block); rounding
+/// of ε·‖K_p‖ splits it into a pair ±i·√ε·ω_max that wanders from round to round, so without this radius it
+/// never settles and the projection gives up for the Arnoldi route (measured: 1.8·10⁻⁶·|σ| on a free chain of
+/// 10 000 equal inertias, ten wasted rounds). A physical eigenvalue inside the radius cannot be told from the
+/// split zero in this arithmetic either.
+fn zero_radius(sub: &Subspace<'_, '_>, sigma: f64) -> f64 {
+    let k_max = (0..sub.dim).map(|i| sub.kp[(i, i)].abs()).fold(0.0f64, f64::max);
+    (1e-6 * sigma.abs()).max(8.0 * f64::EPSILON.sqrt() * k_max.sqrt())
+}
+
+fn choose(ritz: Vec<(c64, Vec<c64>)>, sigma: f64, pairs: usize, zero: f64) -> Option<Vec<Chosen>> {
     let mut reps: Vec<Chosen> = Vec::new();
     for (l, y) in ritz {
         if l.norm() <= zero {
