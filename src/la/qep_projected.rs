@@ -196,7 +196,7 @@ impl Qep<'_> {
     /// described in the module docs, with the same selection as [`Qep::nearest`]: at least `pairs`
     /// complex-conjugate pairs (one of each, Im λ > 0) and every real eigenvalue at least as near σ as the
     /// farthest of them. Pairs are not polished here; their residual is computed. `None` when the subspace does
-    /// not settle within [`MAX_ROUNDS`] rounds or does not hold `pairs` pairs.
+    /// not settle within `MAX_ROUNDS` (10) rounds or does not hold `pairs` pairs.
     pub fn nearest_projected(
         &self,
         sigma: f64,
