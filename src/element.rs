@@ -68,6 +68,17 @@ pub trait Element: std::fmt::Debug + Send + Sync {
     /// frequency-dependent element; at ω = 0 its damping is 0).
     fn stamp(&self, omega: f64) -> Stamp;
 
+    /// Whether the stamp depends on the operating speed (the propeller law's linearisation).
+    fn is_speed_dependent(&self) -> bool {
+        false
+    }
+
+    /// The stamp at frequency `omega` [rad/s] and operating speed `speed` of the speed node [rad/s]; the
+    /// stamp at ω for the elements that do not depend on speed.
+    fn stamp_at_speed(&self, omega: f64, _speed: f64) -> Stamp {
+        self.stamp(omega)
+    }
+
     /// The complex stiffness k*(ω) of a frequency-dependent lumped element, torque per unit twist [N·m/rad]
     /// (`None` for the others, whose Z(ω) is K + iωC − ω²M of the stamp).
     fn complex_stiffness(&self, _omega: f64) -> Option<c64> {

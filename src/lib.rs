@@ -9,7 +9,8 @@
 //!    gives its stamp K, C, M at a frequency, its time-domain forces (whose Jacobian the stamp is), its strain
 //!    energy element by element and its outputs. The nonlinear elements of the time domain follow the same shape:
 //!    the hydraulic coupling ([`coupling::hydraulic::element`]: its cells, chambers, slit, limiter and events,
-//!    used as it is by the rig and the drive train) and the propeller law ([`propeller`]).
+//!    used as it is by the rig and the drive train) and the propeller law ([`propeller::PropellerLaw`]: a damper
+//!    whose stamp depends on the operating speed, Q = k·θ̇|θ̇| in the time domain).
 //! 2. **A model**: [`model::Model::from_toml`] or [`model::Model::from_file`] validates a drive-train file (every
 //!    key in the README's "Model file reference"); [`model::Model::builder`] writes one in code through the same
 //!    validation; [`model::reference_model`] is the bundled synthetic ICE-1A vessel.

@@ -38,7 +38,60 @@ pub fn law_damping(k: f64, omega: f64) -> f64 {
     2.0 * k * omega.abs()
 }
 
+/// The propeller law as an element on its node (a damper to ground): in the time domain the absorbed torque
+/// Q = k·θ̇|θ̇| ([`law_torque`]), in the frequency domain its linearisation dQ/dω = 2k|Ω| at the operating speed
+/// Ω of the propeller ([`law_damping`]); the one local coordinate is the node angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PropellerLaw {
+    /// Law coefficient k [N·m·s²/rad²].
+    pub coefficient: f64,
+    /// The propeller's speed per unit speed of the speed node (gear ratios) [-].
+    pub speed_ratio: f64,
+}
+
+impl crate::element::Element for PropellerLaw {
+    fn is_speed_dependent(&self) -> bool {
+        self.coefficient > 0.0
+    }
+
+    /// At rest: no stiffness, no damping (dQ/dω = 0 at ω = 0).
+    fn stamp(&self, omega: f64) -> crate::element::Stamp {
+        self.stamp_at_speed(omega, 0.0)
+    }
+
+    fn stamp_at_speed(&self, _omega: f64, speed: f64) -> crate::element::Stamp {
+        crate::element::Stamp::lumped(0.0, law_damping(self.coefficient, speed * self.speed_ratio))
+    }
+
+    fn elastic_forces(&self, _omega: f64, _u: &[f64], out: &mut [f64]) {
+        out[0] = 0.0;
+    }
+
+    fn strain_energy(&self, _omega: f64, _u: &[f64]) -> f64 {
+        0.0
+    }
+
+    /// The absorbed torque on the node: −k·θ̇|θ̇| [N·m].
+    fn forces(&self, _u: &[f64], u_dot: &[f64], out: &mut [f64]) {
+        out[0] = -law_torque(self.coefficient, u_dot[0]);
+    }
+
+    fn outputs(
+        &self,
+        _name: &str,
+        _element: usize,
+        _map: &[crate::element::Combination],
+    ) -> Vec<crate::assembly::Output> {
+        Vec::new()
+    }
+}
+
 impl Propeller {
+    /// The propeller law as an element, with the speed ratio of its node `speed_ratio` [-].
+    pub fn law(&self, speed_ratio: f64) -> PropellerLaw {
+        PropellerLaw { coefficient: self.law_coefficient, speed_ratio }
+    }
+
     /// Absorbed torque Q = k·ω·|ω| at propeller speed ω (open water) [N·m].
     pub fn torque(&self, omega: f64) -> f64 {
         law_torque(self.law_coefficient, omega)

@@ -147,6 +147,12 @@ fn propeller_stamp_is_the_derivative_of_the_propeller_law_the_drive_train_integr
             / (2.0 * h);
         let stamp = asm.propeller_damping(speed);
         assert!((stamp - dq).abs() < 1e-8 * dq, "speed {speed} rad/s: stamp {stamp} against dQ/dω {dq}");
+        // the element itself: its stamp at this speed against the Jacobian of its own time-domain torque
+        let law = p.law(ratio);
+        let (ju, jv) = jacobians(&law, &[0.3], &[w], 1e-6 * w);
+        let c = law.stamp_at_speed(0.0, speed).damping;
+        assert!(ju[0][0] == 0.0, "the propeller law has no stiffness");
+        assert!(mismatch(&c, &jv) < 1e-8, "speed {speed} rad/s: stamp {c:?} against −∂f/∂θ̇ {jv:?}");
     }
 }
 

@@ -66,6 +66,21 @@ struct Dependent {
     entries: Vec<(usize, usize, usize, f64)>,
 }
 
+/// The pattern entries of an element with local map `map`: (position, local row a, local column b, c_a·c_b).
+fn stamp_entries(pattern: &Pattern, map: &[crate::element::Combination]) -> Vec<(usize, usize, usize, f64)> {
+    let mut entries = Vec::new();
+    for (a, ca) in map.iter().enumerate() {
+        for (b, cb) in map.iter().enumerate() {
+            for &(i, ci) in ca {
+                for &(j, cj) in cb {
+                    entries.push((pattern.position(i, j).expect("entry in pattern"), a, b, ci * cj));
+                }
+            }
+        }
+    }
+    entries
+}
+
 /// The assembled linear system of a model.
 #[derive(Debug, Clone)]
 pub struct Assembly {
@@ -81,8 +96,8 @@ pub struct Assembly {
     c: Vec<f64>,
     k: Vec<f64>,
     dependents: Vec<Dependent>,
-    /// Propeller damping: position of the diagonal entry and s_p².
-    propeller: Option<(usize, f64)>,
+    /// The elements whose stamp depends on the operating speed (the propeller law), evaluated at each speed.
+    speed_dependents: Vec<Dependent>,
     /// Named outputs (node angles, element torques).
     pub outputs: Vec<Output>,
     /// Number of rigid-body modes (0 when some element is grounded, else 1).
@@ -206,17 +221,7 @@ impl Assembly {
         for (ei, (e, map)) in model.elements.iter().zip(local_maps).enumerate() {
             let element = e.kind.element();
             if element.is_frequency_dependent() {
-                let mut entries = Vec::new();
-                for (a, ca) in map.iter().enumerate() {
-                    for (b, cb) in map.iter().enumerate() {
-                        for &(i, ci) in ca {
-                            for &(j, cj) in cb {
-                                entries.push((pattern.position(i, j).expect("entry in pattern"), a, b, ci * cj));
-                            }
-                        }
-                    }
-                }
-                dependents.push(Dependent { element: element.clone(), entries });
+                dependents.push(Dependent { element: element.clone(), entries: stamp_entries(&pattern, &map) });
             } else {
                 let stamp = element.stamp(0.0);
                 scatter(&pattern, &mut k, &map, &stamp.stiffness);
@@ -226,10 +231,15 @@ impl Assembly {
             outputs.extend(element.outputs(&e.name, ei, &map));
             elements.push(Placed { element, map });
         }
-        let propeller = model.propeller.as_ref().map(|p| {
-            let (d, s) = node_dof[p.node];
-            (diag(d), s * s)
-        });
+        // the propeller law: a damper to ground on its node whose linearisation depends on the operating speed
+        let speed_dependents: Vec<Dependent> = model
+            .propeller
+            .iter()
+            .map(|p| {
+                let element: Arc<dyn Element> = Arc::new(p.law(model.speed_ratios[p.node]));
+                Dependent { element, entries: stamp_entries(&pattern, &[vec![node_dof[p.node]]]) }
+            })
+            .collect();
         let rigid_modes =
             if model.elements.iter().any(|e| e.from == End::Ground || e.to == End::Ground) { 0 } else { 1 };
         Assembly {
@@ -241,7 +251,7 @@ impl Assembly {
             c,
             k,
             dependents,
-            propeller,
+            speed_dependents,
             outputs,
             rigid_modes,
             elements,
@@ -289,7 +299,7 @@ impl Assembly {
 
     /// True when something depends on the operating speed (the propeller law).
     pub fn is_speed_dependent(&self) -> bool {
-        self.propeller.is_some_and(|_| self.model.propeller.as_ref().is_some_and(|p| p.law_coefficient > 0.0))
+        self.speed_dependents.iter().any(|d| d.element.is_speed_dependent())
     }
 
     /// Stiffness and damping values at operating speed `speed` (speed node, [rad/s]) with frequency-dependent
@@ -304,27 +314,32 @@ impl Assembly {
                 c[p] += stamp.damping[a][b] * f;
             }
         }
-        if let Some((p, s2)) = self.propeller {
-            c[p] += self.propeller_damping(speed) * s2;
-        }
+        self.add_speed_dependents(speed, omega, &mut k, &mut c);
         (k, c)
+    }
+
+    /// Adds the speed-dependent stamps at `speed` and `omega` [rad/s] to the stiffness and damping values.
+    fn add_speed_dependents(&self, speed: f64, omega: f64, k: &mut [f64], c: &mut [f64]) {
+        for dep in &self.speed_dependents {
+            let stamp = dep.element.stamp_at_speed(omega, speed);
+            for &(p, a, b, f) in &dep.entries {
+                k[p] += stamp.stiffness[a][b] * f;
+                c[p] += stamp.damping[a][b] * f;
+            }
+        }
     }
 
     /// Linearised propeller damping at speed-node speed `speed` [N·m·s/rad].
     pub fn propeller_damping(&self, speed: f64) -> f64 {
-        match (&self.model.propeller, self.model.propeller.as_ref().map(|p| self.model.speed_ratios[p.node])) {
-            (Some(p), Some(r)) => p.damping(speed * r),
-            _ => 0.0,
-        }
+        self.speed_dependents.first().map_or(0.0, |d| d.element.stamp_at_speed(0.0, speed).damping[0][0])
     }
 
     /// The speed-independent part of the values, for building a dynamic stiffness quickly.
     pub fn dynamic_stiffness_base(&self, speed: f64) -> DynamicStiffness {
-        let mut c = self.c.clone();
-        if let Some((p, s2)) = self.propeller {
-            c[p] += self.propeller_damping(speed) * s2;
-        }
-        DynamicStiffness { k: self.k.clone(), c, m: self.m.clone(), dependents: self.dependents.clone() }
+        let (mut k, mut c) = (self.k.clone(), self.c.clone());
+        // the speed-dependent stamps (the propeller law's damping) do not depend on ω
+        self.add_speed_dependents(speed, 0.0, &mut k, &mut c);
+        DynamicStiffness { k, c, m: self.m.clone(), dependents: self.dependents.clone() }
     }
 
     /// Force vector of a unit torque at a node.
