@@ -61,35 +61,7 @@ impl Qep<'_> {
     pub fn nearest(&self, sigma: f64, pairs: usize) -> Result<Vec<QepPair>, ComputeError> {
         let n = self.pattern.n();
         let raw = if n <= DENSE_LIMIT { self.dense_all(sigma)? } else { self.arnoldi(sigma, pairs)? };
-        // classify: zero (rigid-body, defective double zero splits by ~√ε), real, or one of a conjugate pair
-        let zero = 1e-6 * sigma.abs();
-        let mut reps: Vec<(c64, Vec<c64>, bool)> = Vec::new();
-        for (l, x) in raw {
-            if l.norm() <= zero {
-                reps.push((c64::new(0.0, 0.0), x, true));
-            } else if l.im.abs() <= 1e-9 * l.norm() {
-                reps.push((c64::new(l.re, 0.0), x, false));
-            } else if l.im > 0.0 {
-                reps.push((l, x, false));
-            }
-        }
-        reps.sort_by(|a, b| (a.0 - sigma).norm().total_cmp(&(b.0 - sigma).norm()));
-        let mut out = Vec::new();
-        let mut found_pairs = 0;
-        let mut radius = f64::INFINITY;
-        for (l, x, z) in reps {
-            let d = (l - sigma).norm();
-            if found_pairs >= pairs && d > radius * (1.0 + 1e-9) {
-                break;
-            }
-            if l.im != 0.0 {
-                found_pairs += 1;
-                if found_pairs == pairs {
-                    radius = d;
-                }
-            }
-            out.push((l, x, z));
-        }
+        let (out, _) = select(raw, sigma, pairs, 1e-6 * sigma.abs());
         let mut lu = SparseLuComplex::new(self.pattern)?;
         let mut polished = Vec::with_capacity(out.len());
         for (l, x, z) in out {
@@ -425,4 +397,44 @@ fn normalise(v: &mut [f64]) {
 
 fn normc(v: &[c64]) -> f64 {
     v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
+}
+
+/// The eigenvalues nearest σ as reported: each value within `zero` of 0 as the rigid-body zero (flag `true`; a
+/// defective double zero splits by ~√ε), a value with |Im λ| ≤ 1e-9|λ| as real, one of each conjugate pair
+/// (Im λ > 0); then, nearest σ first, at least `pairs` pairs and every real value at least as near σ as the
+/// farthest of them. Returns them with the number of pairs found.
+pub(crate) fn select(
+    raw: Vec<(c64, Vec<c64>)>,
+    sigma: f64,
+    pairs: usize,
+    zero: f64,
+) -> (Vec<(c64, Vec<c64>, bool)>, usize) {
+    let mut reps: Vec<(c64, Vec<c64>, bool)> = Vec::new();
+    for (l, x) in raw {
+        if l.norm() <= zero {
+            reps.push((c64::new(0.0, 0.0), x, true));
+        } else if l.im.abs() <= 1e-9 * l.norm() {
+            reps.push((c64::new(l.re, 0.0), x, false));
+        } else if l.im > 0.0 {
+            reps.push((l, x, false));
+        }
+    }
+    reps.sort_by(|a, b| (a.0 - sigma).norm().total_cmp(&(b.0 - sigma).norm()));
+    let mut out = Vec::new();
+    let mut found = 0;
+    let mut radius = f64::INFINITY;
+    for (l, x, z) in reps {
+        let d = (l - sigma).norm();
+        if found >= pairs && d > radius * (1.0 + 1e-9) {
+            break;
+        }
+        if l.im != 0.0 {
+            found += 1;
+            if found == pairs {
+                radius = d;
+            }
+        }
+        out.push((l, x, z));
+    }
+    (out, found)
 }

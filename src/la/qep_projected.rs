@@ -23,7 +23,7 @@
 //! References: Voss (2004), "An Arnoldi method for nonlinear eigenvalue problems", BIT 44 (nonlinear
 //! Arnoldi / residual expansion); Tisseur & Meerbergen (2001), SIAM Review 43, §6 (projection of a QEP).
 
-use super::qep::{Qep, dense_shift_invert};
+use super::qep::{Qep, dense_shift_invert, select};
 use crate::error::ComputeError;
 use faer::{Accum, Mat, MatMut, MatRef, Par, c64};
 
@@ -331,34 +331,9 @@ fn zero_radius(sub: &Subspace<'_, '_>, sigma: f64) -> f64 {
     (1e-6 * sigma.abs()).max(8.0 * f64::EPSILON.sqrt() * k_max.sqrt())
 }
 
+/// [`select`] when it finds `pairs` conjugate pairs, else `None`.
 fn choose(ritz: Vec<(c64, Vec<c64>)>, sigma: f64, pairs: usize, zero: f64) -> Option<Vec<Chosen>> {
-    let mut reps: Vec<Chosen> = Vec::new();
-    for (l, y) in ritz {
-        if l.norm() <= zero {
-            reps.push((c64::new(0.0, 0.0), y, true));
-        } else if l.im.abs() <= 1e-9 * l.norm() {
-            reps.push((c64::new(l.re, 0.0), y, false));
-        } else if l.im > 0.0 {
-            reps.push((l, y, false));
-        }
-    }
-    reps.sort_by(|a, b| (a.0 - sigma).norm().total_cmp(&(b.0 - sigma).norm()));
-    let mut out = Vec::new();
-    let mut found = 0;
-    let mut radius = f64::INFINITY;
-    for (l, y, z) in reps {
-        let d = (l - sigma).norm();
-        if found >= pairs && d > radius * (1.0 + 1e-9) {
-            break;
-        }
-        if l.im != 0.0 {
-            found += 1;
-            if found == pairs {
-                radius = d;
-            }
-        }
-        out.push((l, y, z));
-    }
+    let (out, found) = select(ritz, sigma, pairs, zero);
     (found >= pairs).then_some(out)
 }
 
