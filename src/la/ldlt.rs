@@ -70,6 +70,9 @@ pub struct SymmetricLdlt {
     /// A bound of the backward error of the factorisation and the solve from the growth of L·D·Lᵀ (∞ when
     /// the growth is too large for the bound to be useful; then the residual is computed).
     bound: f64,
+    /// max_k (|L|·|D|·|L|ᵀ)_kk of the factorisation, and the longest row of L [as Z, -].
+    growth: f64,
+    row_max: usize,
     values: Vec<c64>,
     factored: bool,
 }
@@ -193,6 +196,8 @@ impl SymmetricLdlt {
             residual: vec![c64::new(0.0, 0.0); n],
             norm: 0.0,
             bound: f64::INFINITY,
+            growth: f64::INFINITY,
+            row_max: 0,
             values: vec![c64::new(0.0, 0.0); pattern.nnz()],
             factored: false,
             symbolic,
@@ -263,8 +268,22 @@ impl SymmetricLdlt {
         let col_max = (0..s.n).map(|j| s.l_ptr[j + 1] - s.l_ptr[j]).max().unwrap_or(0) as f64;
         let bound = 8.0 * w * (w + col_max) * f64::EPSILON * growth / self.norm;
         self.bound = if bound.is_finite() { bound } else { f64::INFINITY };
+        (self.growth, self.row_max) = (growth, row_max);
         self.factored = true;
         Ok(())
+    }
+
+    /// The last factorisation's pivots with a negative real part, the growth max_k (|L|·|D|·|L|ᵀ)_kk [as Z] and
+    /// the longest row of L [-]; `None` before a successful factorisation or when a pivot has an imaginary part.
+    ///
+    /// For a real symmetric matrix (imaginary parts zero, which the arithmetic keeps exactly zero) the count is its
+    /// number of negative eigenvalues (Sylvester's law of inertia, D being congruent to it) for a matrix within
+    /// |E| ≤ γ·|L|·|D|·|L|ᵀ of it, γ ≈ (row length)·ε (Higham, *Accuracy and Stability*, Thm 9.3).
+    pub fn negative_pivots(&self) -> Option<(usize, f64, usize)> {
+        if !self.factored || self.d.iter().any(|d| d.im != 0.0) {
+            return None;
+        }
+        Some((self.d.iter().filter(|d| d.re < 0.0).count(), self.growth, self.row_max))
     }
 
     /// Solve Z·x = b in place (b is overwritten by x) and return the backward error
@@ -404,6 +423,30 @@ mod tests {
         pattern.mul_add(&z, &x, &mut zx);
         for i in 0..n {
             assert!((zx[i] - b[i]).norm() <= 1e-10 * b[i].norm().max(1.0), "row {i}: {} vs {}", zx[i], b[i]);
+        }
+    }
+
+    #[test]
+    fn negative_pivots_count_the_eigenvalues_of_a_free_free_chain_below_the_shift() {
+        // K − cI of the free–free chain (unit springs and inertias) has the eigenvalues 2 − 2cos(jπ/N) − c,
+        // j = 0 … N − 1 (Strang, Computational Science and Engineering (2007), §1.5): Sylvester's law of inertia
+        // makes the negative pivots of any LDLᵀ of it the number of those below c
+        let n = 50;
+        let pattern = Pattern::new(n, (0..n - 1).flat_map(|i| [(i, i + 1), (i + 1, i)]));
+        let mut ldlt = SymmetricLdlt::new(&pattern).unwrap().unwrap();
+        for c in [1e-3, 0.1, 0.77, 1.5, 2.9, 3.999] {
+            let mut a = vec![c64::new(0.0, 0.0); pattern.nnz()];
+            for i in 0..n {
+                let springs = if i == 0 || i == n - 1 { 1.0 } else { 2.0 };
+                a[pattern.position(i, i).unwrap()] = c64::new(springs - c, 0.0);
+                if i + 1 < n {
+                    a[pattern.position(i, i + 1).unwrap()] = c64::new(-1.0, 0.0);
+                    a[pattern.position(i + 1, i).unwrap()] = c64::new(-1.0, 0.0);
+                }
+            }
+            ldlt.factor(&a).unwrap();
+            let want = (0..n).filter(|&j| 2.0 - 2.0 * (j as f64 * std::f64::consts::PI / n as f64).cos() < c).count();
+            assert_eq!(ldlt.negative_pivots().unwrap().0, want, "c = {c}");
         }
     }
 

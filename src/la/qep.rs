@@ -188,17 +188,73 @@ pub(crate) fn dense_shift_invert(
         let (sb, d) = dense::balance(&s);
         let eig = sb.eigen().map_err(|e| ComputeError::failed("damped modes: dense eigensolver", format!("{e:?}")))?;
         let mut out = Vec::with_capacity(2 * n);
-        for i in 0..2 * n {
-            let mu = eig.S()[i];
+        let values: Vec<c64> = (0..2 * n).map(|i| eig.S()[i]).collect();
+        for (mu, u) in values.iter().zip(eigenvectors(&sb, &values, eig.U())) {
             if mu.norm() == 0.0 {
                 continue;
             }
             let lam = c64::new(sigma, 0.0) + c64::new(1.0, 0.0) / mu;
-            let x: Vec<c64> = (0..n).map(|r| eig.U()[(r, i)] * d[r]).collect();
+            let x: Vec<c64> = (0..n).map(|r| u[r] * d[r]).collect();
             out.push((lam, x));
         }
         Ok(out)
     }
+}
+
+/// The eigenvectors of `a` (columns of `u`, eigenvalues `s`), each scaled to a largest entry of 1; a column that
+/// is not an eigenvector (relative residual ‖Au − μu‖/(‖A‖‖u‖) above 1e-10, or not finite) is replaced by two
+/// steps of inverse iteration on A − μ̃I (μ̃ = μ moved by 1e-12 relative) from a random start.
+///
+/// Why: faer's eigenvectors come from back substitution on the triangular Schur factor, which divides by
+/// differences of eigenvalues; a repeated eigenvalue (equal branches of a tree, undamped or equally damped) makes
+/// them overflow (entries of 1e150 and ∞ seen with 29 copies). Inverse iteration gives a vector of the
+/// eigenspace instead, a different one for each copy since each starts from its own random vector. The
+/// residuals of all columns cost one matrix product, a small part of the eigen-decomposition itself.
+fn eigenvectors(a: &Mat<f64>, s: &[c64], u: faer::MatRef<'_, c64>) -> Vec<Vec<c64>> {
+    let m = a.nrows();
+    let anorm = a.norm_max().max(f64::MIN_POSITIVE) * m as f64;
+    let zero = c64::new(0.0, 0.0);
+    let mut v = Mat::<c64>::zeros(m, m);
+    let mut good = vec![false; m];
+    for j in 0..m {
+        let big = (0..m).map(|i| u[(i, j)].norm()).fold(0.0f64, f64::max);
+        if big.is_finite() && big > 0.0 {
+            (0..m).for_each(|i| v[(i, j)] = u[(i, j)] / big);
+            good[j] = true;
+        }
+    }
+    let ac = Mat::<c64>::from_fn(m, m, |i, j| c64::new(a[(i, j)], 0.0));
+    let mut av = Mat::<c64>::zeros(m, m);
+    faer::linalg::matmul::matmul(
+        av.as_mut(),
+        faer::Accum::Replace,
+        ac.as_ref(),
+        v.as_ref(),
+        c64::new(1.0, 0.0),
+        Par::Seq,
+    );
+    let mut rng = dense::XorShift::new(0x4f1b_bcdc_bfa5_3e0b);
+    (0..m)
+        .map(|j| {
+            let norm = (0..m).map(|i| v[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+            let r = (0..m).map(|i| (av[(i, j)] - s[j] * v[(i, j)]).norm_sqr()).sum::<f64>().sqrt();
+            if good[j] && r <= 1e-10 * anorm * norm {
+                return (0..m).map(|i| v[(i, j)]).collect();
+            }
+            let shift = s[j] * (1.0 + 1e-12);
+            let lu = Mat::<c64>::from_fn(m, m, |i, k| ac[(i, k)] - if i == k { shift } else { zero }).partial_piv_lu();
+            let mut y = Mat::<c64>::from_fn(m, 1, |_, _| c64::new(rng.next_f64(), rng.next_f64()));
+            for _ in 0..2 {
+                y = lu.solve(&y);
+                let big = (0..m).map(|i| y[(i, 0)].norm()).fold(0.0f64, f64::max);
+                if !(big.is_finite() && big > 0.0) {
+                    break;
+                }
+                y = Mat::<c64>::from_fn(m, 1, |i, _| y[(i, 0)] / big);
+            }
+            (0..m).map(|i| y[(i, 0)]).collect()
+        })
+        .collect()
 }
 
 impl Qep<'_> {

@@ -35,6 +35,8 @@ use super::{Pattern, SparseLdltReal, SparseLuReal, dense};
 use crate::error::ComputeError;
 use faer::{Mat, Par, Side};
 
+mod inertia;
+
 /// Largest dimension solved densely [-].
 pub const DENSE_LIMIT: usize = 400;
 
@@ -128,6 +130,7 @@ pub fn lowest_with_extra(
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
     pencil.refine(&mut pairs, sigma)?;
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
+    orthogonalise_clusters(&pencil, &mut pairs, sigma);
     Ok((pairs, extras))
 }
 
@@ -274,6 +277,48 @@ impl Pencil<'_, '_> {
             }
         }
         None
+    }
+}
+
+/// M-orthonormalise the vectors of each cluster of equal or nearly equal eigenvalues (neighbours within 1e-3
+/// relative, as in [`Pencil::refine`]), lowest first, keeping a re-orthogonalised pair where its residual is no
+/// worse than before (or than [`REFINE_ABOVE`]).
+///
+/// Why: the Newton refinement moves each copy of a repeated eigenvalue within the eigenspace (K − λM is singular
+/// there), and a copy that keeps its starting vector is no longer orthogonal to the lower copies that moved:
+/// 29 copies on a tree of equal branches came out with overlaps of 4e-4. Any M-orthonormal basis of the space
+/// is as good an answer, and the mode shapes of a repeated frequency must be independent.
+fn orthogonalise_clusters(pencil: &Pencil<'_, '_>, pairs: &mut [SymPair], sigma: f64) {
+    let mut start = 0;
+    while start < pairs.len() {
+        let mut end = start + 1;
+        while end < pairs.len() {
+            let (a, b) = (pairs[end - 1].value, pairs[end].value);
+            if (b - a).abs() > 1e-3 * a.abs().max(b.abs()).max(sigma) {
+                break;
+            }
+            end += 1;
+        }
+        let mut products: Vec<Vec<f64>> = Vec::with_capacity(end - start);
+        for i in start..end {
+            if i > start {
+                let mut z = pairs[i].vector.clone();
+                for _ in 0..2 {
+                    for (xj, mxj) in pairs[start..i].iter().map(|p| &p.vector).zip(&products) {
+                        let h = dot(mxj, &z);
+                        z.iter_mut().zip(xj).for_each(|(zi, xi)| *zi -= h * xi);
+                    }
+                }
+                let candidate = pencil.pair(z);
+                if candidate.residual <= pairs[i].residual.max(REFINE_ABOVE) {
+                    pairs[i] = candidate;
+                }
+            }
+            if end - start > 1 {
+                products.push(matvec(pencil.pattern, pencil.m, &pairs[i].vector));
+            }
+        }
+        start = end;
     }
 }
 
@@ -715,6 +760,14 @@ const CG_STEPS: usize = 200;
 
 /// Lanczos on (K + σM)⁻¹M; with `probe = Some(steps)` it stops after that many steps, converged or not.
 /// Returns the `count` wanted Ritz pairs, converged, and the next `extra` ones as they are.
+///
+/// The wanted pairs are checked for completeness by Sylvester's law of inertia ([`inertia::missing`]): a
+/// single Krylov sequence holds one direction of each eigenspace, so copies of a repeated eigenvalue (a hub
+/// with many equal branches) come only from rounding, late or never, and the Ritz values can converge with
+/// copies missing while every residual is tiny. When the LDLᵀ of K − cM (c just below the highest wanted
+/// value) counts more eigenvalues below c than were found, the found pairs are locked and Lanczos is run again
+/// from a fresh start M-orthogonal to them; the union's lowest `count` are checked again, at most
+/// [`MAX_RESTARTS`] times, after which the solve fails rather than return an incomplete set.
 fn lanczos_lowest(
     sh: &Shifted<'_>,
     sigma: f64,
@@ -726,17 +779,72 @@ fn lanczos_lowest(
     let n = pattern.n();
     let (sigma, mut lu) = ShiftedSolver::new(pattern, sh.k, m, sigma)?;
     let correct = sh.misrepresents(sigma, &mut |x| lu.solve_in_place(x))?;
+    let mut found = lanczos_run(sh, sigma, &mut lu, correct, count, extra, probe, &[])?;
+    if probe.is_some() || correct {
+        // a probe wants the scale only; with corrected solves the operator is the elements' K, whose inertia the
+        // assembled LDLᵀ does not count (the softest eigenvalues of the two can differ by a factor of two)
+        return Ok(found);
+    }
+    let mut restarts = 0;
+    loop {
+        let wanted = count.min(found.len());
+        let values: Vec<f64> = found[..wanted].iter().map(|p| p.value).collect();
+        let Some(check) = inertia::missing(pattern, sh.k, m, &values, sigma)? else { return Ok(found) };
+        if check.missing == 0 {
+            return Ok(found);
+        }
+        if restarts == MAX_RESTARTS || wanted + count > n {
+            return Err(ComputeError::failed(
+                "undamped modes: Lanczos",
+                format!(
+                    "the Sturm count finds {} eigenvalue(s) below {:.6e} rad²/s², Lanczos {} after {restarts} \
+                     restart(s)",
+                    check.below,
+                    check.cut,
+                    check.below - check.missing
+                ),
+            ));
+        }
+        restarts += 1;
+        let locked: Vec<SymPair> = found.drain(..wanted).collect();
+        let more = lanczos_run(sh, sigma, &mut lu, correct, count, extra, None, &locked)?;
+        found = inertia::merge(locked, more, count, extra);
+    }
+}
+
+/// Most Lanczos restarts of [`lanczos_lowest`] for missing copies of repeated eigenvalues [-]: each restart finds
+/// at least one more copy of every repeated eigenvalue among the wanted ones.
+const MAX_RESTARTS: usize = 40;
+
+/// One Lanczos run of [`lanczos_lowest`] on the solver `lu` at `sigma`, M-orthogonal to the `locked` pairs.
+#[allow(clippy::too_many_arguments)]
+fn lanczos_run(
+    sh: &Shifted<'_>,
+    sigma: f64,
+    lu: &mut ShiftedSolver,
+    correct: bool,
+    count: usize,
+    extra: usize,
+    probe: Option<usize>,
+    locked: &[SymPair],
+) -> Result<Vec<SymPair>, ComputeError> {
+    let (pattern, m) = (sh.pattern, sh.m);
+    let n = pattern.n();
     let op = |v: &[f64], lu: &mut ShiftedSolver| -> Result<Vec<f64>, ComputeError> {
         let mv = matvec(pattern, m, v);
         let mut w = mv.clone();
         lu.solve_in_place(&mut w)?;
         if correct { sh.solve(sigma, &mv, w, &mut |x| lu.solve_in_place(x)) } else { Ok(w) }
     };
-    let mut rng = dense::XorShift::new(0x9e37_79b9_7f4a_7c15);
-    let max_steps = probe.unwrap_or(n).min(n);
+    // a restart starts from another random vector (the locked pairs are nearly in the first one's span)
+    let mut rng = dense::XorShift::new(0x9e37_79b9_7f4a_7c15 ^ (locked.len() as u64).wrapping_mul(0x2545_f491));
+    let max_steps = probe.unwrap_or(n).min(n - locked.len());
     // the Lanczos vectors and their M-products, column-major n × steps: the reorthogonalisation and the Ritz
     // vectors are then matrix–vector and matrix–matrix products (vectorised), not loops of dot products
     let mut basis = Basis::new(n);
+    for p in locked {
+        basis.lock(&p.vector, &matvec(pattern, m, &p.vector));
+    }
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     // the caller scales M to a unit diagonal, so a plain random start has M-weight on every DOF
     let mut v = rng.vector(n);
@@ -747,7 +855,7 @@ fn lanczos_lowest(
     loop {
         let mv = matvec(pattern, m, &v);
         basis.push(&v, &mv);
-        let mut w = op(&v, &mut lu)?;
+        let mut w = op(&v, lu)?;
         let a = dot(&mv, &w);
         alpha.push(a);
         // the three-term recurrence first (w −= αv + βv_prev, O(n)); then full reorthogonalisation (classical
@@ -869,9 +977,11 @@ impl ShiftedSolver {
     }
 }
 
-/// Lanczos vectors B and M·B, column-major n × steps.
+/// Lanczos vectors B and M·B, column-major n × (lead + steps): the `lead` locked vectors of earlier runs (kept
+/// only for the orthogonalisation), then the `steps` Lanczos vectors of this run.
 struct Basis {
     n: usize,
+    lead: usize,
     steps: usize,
     b: Vec<f64>,
     mb: Vec<f64>,
@@ -879,7 +989,15 @@ struct Basis {
 
 impl Basis {
     fn new(n: usize) -> Self {
-        Basis { n, steps: 0, b: Vec::new(), mb: Vec::new() }
+        Basis { n, lead: 0, steps: 0, b: Vec::new(), mb: Vec::new() }
+    }
+
+    /// A locked vector (M-orthonormal to the others), before the first Lanczos vector.
+    fn lock(&mut self, v: &[f64], mv: &[f64]) {
+        debug_assert_eq!(self.steps, 0);
+        self.b.extend_from_slice(v);
+        self.mb.extend_from_slice(mv);
+        self.lead += 1;
     }
 
     fn push(&mut self, v: &[f64], mv: &[f64]) {
@@ -890,24 +1008,29 @@ impl Basis {
 
     /// Lanczos vector `j`, if there is one.
     fn column(&self, j: usize) -> Option<&[f64]> {
-        (j < self.steps).then(|| &self.b[j * self.n..(j + 1) * self.n])
+        let c = self.lead + j;
+        (j < self.steps).then(|| &self.b[c * self.n..(c + 1) * self.n])
     }
 
+    /// The Lanczos vectors of this run (not the locked ones).
     fn vectors(&self) -> faer::MatRef<'_, f64> {
-        faer::MatRef::from_column_major_slice(&self.b, self.n, self.steps)
+        faer::MatRef::from_column_major_slice(&self.b[self.lead * self.n..], self.n, self.steps)
     }
 
-    /// w ← w − B(MB)ᵀw: one classical Gram–Schmidt pass in the M inner product.
+    /// w ← w − B(MB)ᵀw over the locked and the Lanczos vectors: one classical Gram–Schmidt pass in the M
+    /// inner product.
     fn orthogonalise(&self, w: &mut [f64]) {
-        if self.steps == 0 {
+        let columns = self.lead + self.steps;
+        if columns == 0 {
             return;
         }
-        let mb = faer::MatRef::from_column_major_slice(&self.mb, self.n, self.steps);
-        let mut h = Mat::<f64>::zeros(self.steps, 1);
+        let b = faer::MatRef::from_column_major_slice(&self.b, self.n, columns);
+        let mb = faer::MatRef::from_column_major_slice(&self.mb, self.n, columns);
+        let mut h = Mat::<f64>::zeros(columns, 1);
         let wr = faer::MatRef::from_column_major_slice(w, self.n, 1);
         faer::linalg::matmul::matmul(h.as_mut(), faer::Accum::Replace, mb.transpose(), wr, 1.0, Par::Seq);
         let wm = faer::MatMut::from_column_major_slice_mut(w, self.n, 1);
-        faer::linalg::matmul::matmul(wm, faer::Accum::Add, self.vectors(), h.as_ref(), -1.0, Par::Seq);
+        faer::linalg::matmul::matmul(wm, faer::Accum::Add, b, h.as_ref(), -1.0, Par::Seq);
     }
 }
 

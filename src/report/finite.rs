@@ -26,6 +26,15 @@ pub fn first_non_finite<T: Serialize + ?Sized>(value: &T) -> Option<String> {
     }
 }
 
+/// One step of a path: a field or variant name, a map key, or a position. Names and positions are kept as they
+/// come (no allocation: a result of 10⁷ numbers is walked in a fraction of the time its JSON takes to write);
+/// the path is spelled out only when a non-finite number is found.
+enum Segment {
+    Name(&'static str),
+    Key(String),
+    Index(usize),
+}
+
 #[derive(Debug)]
 enum Stop {
     NonFinite(String),
@@ -50,19 +59,30 @@ impl ser::Error for Stop {
     }
 }
 
-fn joined(path: &[String]) -> String {
+fn joined(path: &[Segment]) -> String {
     let mut s = String::new();
     for p in path {
-        if !s.is_empty() && !p.starts_with('[') {
-            s.push('.');
+        match p {
+            Segment::Index(i) => s += &format!("[{i}]"),
+            Segment::Name(name) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(name);
+            }
+            Segment::Key(key) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(key);
+            }
         }
-        s.push_str(p);
     }
     if s.is_empty() { "(document)".into() } else { s }
 }
 
 struct Checker<'a> {
-    path: &'a mut Vec<String>,
+    path: &'a mut Vec<Segment>,
 }
 
 impl Checker<'_> {
@@ -73,12 +93,12 @@ impl Checker<'_> {
 
 /// A sequence, map or struct being walked; `index` counts the elements.
 struct Compound<'a> {
-    path: &'a mut Vec<String>,
+    path: &'a mut Vec<Segment>,
     index: usize,
 }
 
 impl Compound<'_> {
-    fn child<T: Serialize + ?Sized>(&mut self, segment: String, value: &T) -> Result<(), Stop> {
+    fn child<T: Serialize + ?Sized>(&mut self, segment: Segment, value: &T) -> Result<(), Stop> {
         self.path.push(segment);
         let r = value.serialize(Checker { path: self.path });
         self.path.pop();
@@ -88,7 +108,7 @@ impl Compound<'_> {
     fn element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Stop> {
         let i = self.index;
         self.index += 1;
-        self.child(format!("[{i}]"), value)
+        self.child(Segment::Index(i), value)
     }
 }
 
@@ -139,7 +159,7 @@ impl<'a> ser::Serializer for Checker<'a> {
         variant: &'static str,
         v: &T,
     ) -> Result<(), Stop> {
-        Compound { path: self.path, index: 0 }.child(variant.to_string(), v)
+        Compound { path: self.path, index: 0 }.child(Segment::Name(variant), v)
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
         Ok(Compound { path: self.path, index: 0 })
@@ -151,7 +171,7 @@ impl<'a> ser::Serializer for Checker<'a> {
         Ok(Compound { path: self.path, index: 0 })
     }
     fn serialize_tuple_variant(self, _: &'static str, _: u32, v: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        self.path.push(v.to_string());
+        self.path.push(Segment::Name(v));
         Ok(Compound { path: self.path, index: 0 })
     }
     fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
@@ -167,7 +187,7 @@ impl<'a> ser::Serializer for Checker<'a> {
         v: &'static str,
         _: usize,
     ) -> Result<Compound<'a>, Stop> {
-        self.path.push(v.to_string());
+        self.path.push(Segment::Name(v));
         Ok(Compound { path: self.path, index: 0 })
     }
 }
@@ -202,7 +222,7 @@ impl ser::SerializeMap for Compound<'_> {
     fn serialize_key<T: Serialize + ?Sized>(&mut self, k: &T) -> Result<(), Stop> {
         // the key names the next value; a key is a string or a number in JSON
         let key = serde_json::to_value(k).map_err(|_| Stop::Other)?;
-        self.path.push(key.as_str().map_or_else(|| key.to_string(), str::to_string));
+        self.path.push(Segment::Key(key.as_str().map_or_else(|| key.to_string(), str::to_string)));
         Ok(())
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
@@ -219,7 +239,7 @@ impl ser::SerializeStruct for Compound<'_> {
     type Ok = ();
     type Error = Stop;
     fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), Stop> {
-        self.child(key.to_string(), v)
+        self.child(Segment::Name(key), v)
     }
     fn end(self) -> Result<(), Stop> {
         Ok(())
@@ -230,7 +250,7 @@ impl ser::SerializeStructVariant for Compound<'_> {
     type Ok = ();
     type Error = Stop;
     fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), Stop> {
-        self.child(key.to_string(), v)
+        self.child(Segment::Name(key), v)
     }
     fn end(self) -> Result<(), Stop> {
         self.path.pop();
