@@ -128,10 +128,13 @@ fn only_regular_files_under_the_size_limit_are_read_as_models() {
     assert_input_error(&["modes", "/dev/zero"], &["/dev/zero", "not a regular file"]);
     let dir = fresh_dir("kinds");
     assert_input_error(&["modes", dir.to_str().unwrap()], &["is a directory"]);
-    // a sparse file beyond the 64 MiB limit is refused by its size, before any byte is read
+    // a sparse file beyond the 160 MiB limit of a model file is refused by its size, before any byte is read
     let big = dir.join("big.toml");
-    std::fs::File::create(&big).unwrap().set_len(65 * 1024 * 1024).unwrap();
-    assert_input_error(&["modes", big.to_str().unwrap()], &["big.toml", "MiB"]);
+    std::fs::File::create(&big).unwrap().set_len((160 << 20) + 1).unwrap();
+    assert_input_error(&["modes", big.to_str().unwrap()], &["big.toml", "160.0 MiB (167772161 bytes)", "160.0 MiB"]);
+    // one above the 64 MiB limit of a document read whole, not in [[inertia]]/[[shaft]] pieces, is refused too
+    std::fs::File::create(&big).unwrap().set_len((64 << 20) + 1).unwrap();
+    assert_input_error(&["modes", big.to_str().unwrap()], &["big.toml", "64.0 MiB", "read as one document"]);
     assert_input_error(&["ice-merge", big.to_str().unwrap()], &["big.toml"]);
 }
 

@@ -8,6 +8,7 @@
 use crate::error::{InputError, one_line};
 
 pub mod read;
+pub(crate) mod sections;
 pub(crate) mod strict;
 
 /// Magnitudes a model number may have [SI units]: positive quantities at least the first, every number at most

@@ -5,9 +5,17 @@ use crate::error::InputError;
 use std::io::Read;
 use std::path::Path;
 
-/// Largest model or coupling parameter file read \[bytes\]. A 100 000-node chain in the verbose `[[inertia]]`/
-/// `[[shaft]]` form is about 20 MB; 64 MiB leaves room for comments and descriptions.
+/// Largest model or coupling parameter file read as one document \[bytes\]. The toml crate holds the tokens,
+/// the parser events and the document tree of a whole document at once, about 37 bytes per byte of a chain's
+/// text (≈ 2.4 GB at this limit); a 100 000-node chain in the verbose `[[inertia]]`/`[[shaft]]` form is 13 MiB.
 pub const MAX_MODEL_FILE_BYTES: u64 = 64 << 20;
+
+/// Largest model file read at all \[bytes\]. Its `[[inertia]]` and `[[shaft]]` tables are read a few hundred at
+/// a time, and the rest of the file, as one document, stays under [`MAX_MODEL_FILE_BYTES`]: a file above that
+/// which cannot be read so is refused (exit 2, naming the file and both limits). Loaded, a chain holds about
+/// 10 bytes per byte of its text: the 1 000 000-inertia chain (135 MiB) peaks at 1.4 GB; 160 MiB leaves room
+/// for comments and descriptions.
+pub const MAX_MODEL_FILE_IN_PIECES_BYTES: u64 = 160 << 20;
 
 /// Largest `ice-sweep` shard file read by `ice-merge` \[bytes\]: about 1 kB per case, so 256 MiB holds far more
 /// cases than the sweep's own case limit.
@@ -46,8 +54,8 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String, InputError> {
     })
 }
 
-/// A size in MiB for messages, e.g. `64 MiB (67108864 bytes)`.
-fn mib(bytes: u64) -> String {
+/// A size in MiB for messages, e.g. `64.0 MiB (67108864 bytes)`.
+pub(crate) fn mib(bytes: u64) -> String {
     format!("{:.1} MiB ({bytes} bytes)", bytes as f64 / (1024.0 * 1024.0))
 }
 

@@ -239,8 +239,10 @@ impl Model {
     /// Read and validate a model file.
     pub fn from_file(path: &std::path::Path) -> Result<Model, InputError> {
         let file = path.display().to_string();
-        let text = read::read_text(path, read::MAX_MODEL_FILE_BYTES)?;
-        Model::from_toml(&text, &file)
+        let text = read::read_text(path, read::MAX_MODEL_FILE_IN_PIECES_BYTES)?;
+        let raw = validate::read(&text, &file)?;
+        drop(text); // not held while the model is built
+        validate::validate(raw, &file)
     }
 
     /// Parse and validate model text; `source` names it in messages.

@@ -5,11 +5,17 @@ use super::*;
 use crate::coupling::CatalogueCoupling;
 use crate::input::{MAGNITUDE_RANGE, structure_error, syntax_error};
 use crate::propeller::PropellerGeometry;
+use serde::Deserialize;
 
 mod cylinders;
 
 /// Parse and validate.
 pub(super) fn parse(text: &str, source: &str) -> Result<Model, InputError> {
+    validate(read(text, source)?, source)
+}
+
+/// Parse, before validation (the text can be dropped after it: the sections own their strings).
+pub(super) fn read(text: &str, source: &str) -> Result<ModelFile, InputError> {
     if text.lines().all(|l| l.trim().is_empty() || l.trim_start().starts_with('#')) {
         return Err(InputError::key(
             source,
@@ -17,9 +23,89 @@ pub(super) fn parse(text: &str, source: &str) -> Result<Model, InputError> {
             "missing: the file is empty or only comments (a model needs `name` and at least one [[inertia]])",
         ));
     }
-    let de = toml::Deserializer::parse(text).map_err(|e| syntax_error(text, source, &e))?;
-    let raw: ModelFile = serde_path_to_error::deserialize(de).map_err(|e| structure_error(text, source, e))?;
-    validate(raw, source)
+    let raw = match read_in_pieces(text) {
+        Some(raw) => raw,
+        None if text.len() as u64 > crate::input::read::MAX_MODEL_FILE_BYTES => {
+            use crate::input::read::{MAX_MODEL_FILE_BYTES, MAX_MODEL_FILE_IN_PIECES_BYTES, mib};
+            return Err(InputError::Read {
+                file: source.to_string(),
+                reason: format!(
+                    "the file is {}, above the limit of {} for a model file read as one document; a larger one \
+                     (up to {}) is read a few hundred [[inertia]] and [[shaft]] tables at a time, and this one \
+                     cannot be: it has a syntax or key error, or its tables are written in another form",
+                    mib(text.len() as u64),
+                    mib(MAX_MODEL_FILE_BYTES),
+                    mib(MAX_MODEL_FILE_IN_PIECES_BYTES)
+                ),
+            });
+        }
+        None => {
+            let de = toml::Deserializer::parse(text).map_err(|e| syntax_error(text, source, &e))?;
+            serde_path_to_error::deserialize(de).map_err(|e| structure_error(text, source, e))?
+        }
+    };
+    Ok(raw)
+}
+
+/// The `[[inertia]]` and `[[shaft]]` tables a few hundred at a time, in the order written.
+#[derive(Deserialize)]
+struct InertiaPiece {
+    #[serde(deserialize_with = "crate::input::strict::tables")]
+    inertia: Vec<InertiaEntry>,
+}
+
+#[derive(Deserialize)]
+struct ShaftPiece {
+    #[serde(deserialize_with = "crate::input::strict::tables")]
+    shaft: Vec<ShaftEntry>,
+}
+
+/// The model file read in pieces ([`crate::input::sections`]): runs of up to 512 `[[inertia]]` or `[[shaft]]`
+/// tables one run at a time, then the rest of the file as one document, with no key-path tracking. The whole
+/// file's document tree (about 5 kB per inertia–shaft pair) is never built, and only the success path runs
+/// here: `None` when any piece is not a valid document on its own, or when the rest names `inertia` or `shaft`
+/// itself (e.g. `[inertia.x]`, where the pieces would not read as the whole), and the caller then reads the
+/// whole file the usual way, so that every error and message is the whole file's. No piece, nor the rest, is
+/// read above [`crate::input::read::MAX_MODEL_FILE_BYTES`], the bound on what is read as one document.
+fn read_in_pieces(text: &str) -> Option<ModelFile> {
+    let whole = crate::input::read::MAX_MODEL_FILE_BYTES as usize;
+    const BULK: [&str; 2] = ["inertia", "shaft"];
+    const RUN: usize = 512;
+    let sections = crate::input::sections::sections(text, &BULK);
+    let count = |k: usize| sections.iter().filter(|s| s.bulk == Some(k)).count();
+    let (mut inertia, mut shaft) = (Vec::with_capacity(count(0)), Vec::with_capacity(count(1)));
+    // the text between runs: each stretch must be a document on its own (so that the run after it starts at the
+    // top level), and together they are the rest
+    let mut stretches = Vec::new();
+    let mut i = 0;
+    while let Some(s) = sections.get(i) {
+        let same = |t: &&crate::input::sections::Section| t.bulk == s.bulk;
+        let run = sections[i..].iter().take(if s.bulk.is_some() { RUN } else { usize::MAX }).take_while(same).count();
+        let piece = &text[s.start..sections[i + run - 1].end];
+        if piece.len() > whole {
+            return None;
+        }
+        match s.bulk {
+            None => stretches.push(piece),
+            Some(0) => inertia.extend(InertiaPiece::deserialize(toml::Deserializer::parse(piece).ok()?).ok()?.inertia),
+            Some(_) => shaft.extend(ShaftPiece::deserialize(toml::Deserializer::parse(piece).ok()?).ok()?.shaft),
+        }
+        i += run;
+    }
+    if stretches.len() > 1 && !stretches.iter().all(|s| toml::de::DeTable::parse(s).is_ok()) {
+        return None;
+    }
+    let rest = stretches.concat();
+    if rest.len() > whole {
+        return None;
+    }
+    let rest = toml::de::DeTable::parse(&rest).ok()?;
+    if BULK.iter().any(|k| rest.get_ref().contains_key(*k)) {
+        return None;
+    }
+    let mut raw = ModelFile::deserialize(toml::Deserializer::from(rest)).ok()?;
+    (raw.inertia, raw.shaft) = (inertia, shaft);
+    Some(raw)
 }
 
 /// Validate the sections of a model, however they were written (a parsed file or [`super::ModelBuilder`]).
@@ -38,6 +124,13 @@ type R<T> = Result<T, InputError>;
 impl Validator<'_> {
     fn err(&self, key: impl Into<String>, message: impl Into<String>) -> InputError {
         InputError::key(self.file, key, message)
+    }
+
+    /// `check(key)` with the key formatted only when the check fails: it runs under an empty key first and, on
+    /// failure, again under `key()` for its message (the checks are pure), so the many elements of a big model
+    /// pay no formatting for keys that no message names.
+    fn keyed<T>(&self, key: impl FnOnce() -> String, check: impl Fn(&str) -> R<T>) -> R<T> {
+        check("").or_else(|_| check(&key()))
     }
 
     fn finite(&self, key: &str, v: f64) -> R<f64> {
@@ -123,8 +216,8 @@ impl Validator<'_> {
     }
 
     fn ends(&self, base: &str, from: &str, to: &str, nodes: &[Node]) -> R<(End, End)> {
-        let f = self.end(&format!("{base}.from"), from, nodes)?;
-        let t = self.end(&format!("{base}.to"), to, nodes)?;
+        let f = self.keyed(|| format!("{base}.from"), |k| self.end(k, from, nodes))?;
+        let t = self.keyed(|| format!("{base}.to"), |k| self.end(k, to, nodes))?;
         if f == t {
             return Err(self.err(format!("{base}.to"), format!("the element joins `{from}` to itself")));
         }
@@ -138,16 +231,19 @@ impl Validator<'_> {
         if raw.inertia.is_empty() {
             return Err(self.err("inertia", "missing: a model needs at least one [[inertia]]"));
         }
-        let mut nodes: Vec<Node> = Vec::new();
+        let mut nodes: Vec<Node> = Vec::with_capacity(raw.inertia.len());
+        self.index.borrow_mut().reserve(raw.inertia.len());
         for (i, e) in raw.inertia.iter().enumerate() {
-            let base = format!("inertia[{i}]");
-            let name = self.name(&format!("{base}.name"), &e.name)?;
-            if self.index.borrow().contains_key(&name) {
-                return Err(self.err(format!("{base}.name"), format!("duplicate node name `{name}`")));
-            }
-            self.index.borrow_mut().insert(name.clone(), nodes.len());
-            let inertia = self.positive(&format!("{base}.inertia"), e.inertia)?;
-            let damping = self.non_negative(&format!("{base}.damping"), e.damping)?;
+            let at = |field: &str| format!("inertia[{i}].{field}");
+            let name = self.keyed(|| at("name"), |k| self.name(k, &e.name))?;
+            match self.index.borrow_mut().entry(name.clone()) {
+                std::collections::hash_map::Entry::Occupied(_) => {
+                    return Err(self.err(at("name"), format!("duplicate node name `{name}`")));
+                }
+                std::collections::hash_map::Entry::Vacant(v) => v.insert(nodes.len()),
+            };
+            let inertia = self.keyed(|| at("inertia"), |k| self.positive(k, e.inertia))?;
+            let damping = self.keyed(|| at("damping"), |k| self.non_negative(k, e.damping))?;
             nodes.push(Node { name, inertia, damping });
         }
 
@@ -174,32 +270,40 @@ impl Validator<'_> {
             }
         }
 
-        let mut names: std::collections::HashSet<String> = nodes.iter().map(|n| n.name.clone()).collect();
-        let mut unique = |key: &str, name: &str| -> R<()> {
-            if !names.insert(name.to_string()) {
-                return Err(self.err(key, format!("name `{name}` is already used by another node or element")));
+        // the names of the elements and gears so far (the nodes' are the index's); the key is formatted only for
+        // the message
+        let mut names = std::collections::HashSet::with_capacity(raw.shaft.len());
+        let mut unique = |key: &dyn Fn() -> String, name: &str| -> R<()> {
+            if self.index.borrow().contains_key(name) || !names.insert(name.to_string()) {
+                return Err(self.err(key(), format!("name `{name}` is already used by another node or element")));
             }
             Ok(())
         };
 
-        let mut elements = Vec::new();
+        let mut elements = Vec::with_capacity(raw.shaft.len());
         if let Some(c) = &raw.cylinders {
             for e in self.crank_elements(c, &throw_nodes, connection, &nodes) {
-                unique("cylinders", &e.name)?;
+                unique(&|| "cylinders".into(), &e.name)?;
                 elements.push(e);
             }
         }
-        // (element index, key base, stress keys, lumped): filled in once the rated speed is known
+        // (element index, (table, index) of the key base, stress keys, lumped): filled in once the rated speed is
+        // known
         let mut sections = Vec::new();
         for (i, e) in raw.shaft.iter().enumerate() {
-            let base = format!("shaft[{i}]");
-            let name = self.name(&format!("{base}.name"), &e.name)?;
-            unique(&format!("{base}.name"), &name)?;
-            let (from, to) = self.ends(&base, &e.from, &e.to, &nodes)?;
-            let stiffness = self.positive(&format!("{base}.stiffness"), e.stiffness)?;
-            let damping = self.non_negative(&format!("{base}.damping"), e.damping)?;
-            let maximum_torque = self.maximum_torque(&base, e.maximum_torque)?;
-            sections.push((elements.len(), base, e.section_keys(), true));
+            let base = || format!("shaft[{i}]");
+            let at = |field: &str| format!("shaft[{i}].{field}");
+            let name = self.keyed(|| at("name"), |k| self.name(k, &e.name))?;
+            unique(&|| at("name"), &name)?;
+            let (from, to) = self.keyed(base, |b| self.ends(b, &e.from, &e.to, &nodes))?;
+            let stiffness = self.keyed(|| at("stiffness"), |k| self.positive(k, e.stiffness))?;
+            let damping = self.keyed(|| at("damping"), |k| self.non_negative(k, e.damping))?;
+            let maximum_torque = self.keyed(base, |b| self.maximum_torque(b, e.maximum_torque))?;
+            let keys = e.section_keys();
+            if keys != SectionKeys::default() {
+                // without any stress key a lumped shaft has no stress check (as shaft_stress would find)
+                sections.push((elements.len(), ("shaft", i), keys, true));
+            }
             elements.push(Element {
                 name,
                 from,
@@ -214,7 +318,7 @@ impl Validator<'_> {
         for (i, e) in raw.distributed_shaft.iter().enumerate() {
             let base = format!("distributed_shaft[{i}]");
             let name = self.name(&format!("{base}.name"), &e.name)?;
-            unique(&format!("{base}.name"), &name)?;
+            unique(&|| format!("{base}.name"), &name)?;
             let (from, to) = self.ends(&base, &e.from, &e.to, &nodes)?;
             let length = self.positive(&format!("{base}.length"), e.length)?;
             let outer = self.positive(&format!("{base}.outer_diameter"), e.outer_diameter)?;
@@ -241,7 +345,7 @@ impl Validator<'_> {
                 damping_ratio: zeta,
             };
             let maximum_torque = self.maximum_torque(&base, e.maximum_torque)?;
-            sections.push((elements.len(), base, e.section_keys(), false));
+            sections.push((elements.len(), ("distributed_shaft", i), e.section_keys(), false));
             elements.push(Element {
                 name,
                 from,
@@ -258,7 +362,7 @@ impl Validator<'_> {
             match c {
                 CouplingEntry::Linear { name, from, to, stiffness, damping, maximum_torque, damper } => {
                     let name = self.name(&format!("{base}.name"), name)?;
-                    unique(&format!("{base}.name"), &name)?;
+                    unique(&|| format!("{base}.name"), &name)?;
                     let (from, to) = self.ends(&base, from, to, &nodes)?;
                     let stiffness = self.positive(&format!("{base}.stiffness"), *stiffness)?;
                     let damping = self.non_negative(&format!("{base}.damping"), *damping)?;
@@ -297,7 +401,7 @@ impl Validator<'_> {
                     maximum_torque,
                 } => {
                     let name = self.name(&format!("{base}.name"), name)?;
-                    unique(&format!("{base}.name"), &name)?;
+                    unique(&|| format!("{base}.name"), &name)?;
                     let (f, t) = self.ends(&base, from, to, &nodes)?;
                     let cat = CatalogueCoupling {
                         static_stiffness: self.positive(&format!("{base}.static_stiffness"), *static_stiffness)?,
@@ -363,7 +467,7 @@ impl Validator<'_> {
         for (i, g) in raw.gear.iter().enumerate() {
             let base = format!("gear[{i}]");
             let name = self.name(&format!("{base}.name"), &g.name)?;
-            unique(&format!("{base}.name"), &name)?;
+            unique(&|| format!("{base}.name"), &name)?;
             let from = self.node(&format!("{base}.from"), &g.from, &nodes)?;
             let to = self.node(&format!("{base}.to"), &g.to, &nodes)?;
             if from == to {
@@ -389,8 +493,11 @@ impl Validator<'_> {
             Some(o) => Some(self.operating(o, speed_node, &nodes)?),
             None => None,
         };
-        for (i, base, keys, lumped) in sections {
-            elements[i].stress = self.shaft_stress(&base, &keys, lumped, &elements[i], &operating, &speed_ratios)?;
+        for (i, (table, j), keys, lumped) in sections {
+            elements[i].stress = self.keyed(
+                || format!("{table}[{j}]"),
+                |base| self.shaft_stress(base, &keys, lumped, &elements[i], &operating, &speed_ratios),
+            )?;
         }
 
         let propeller = match (&raw.propeller, propeller_node) {
@@ -836,5 +943,30 @@ impl Validator<'_> {
             }
         }
         Ok(ratio)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Read in pieces, a file reads as the whole file does, or is left to the whole file.
+    #[test]
+    fn a_file_in_pieces_reads_as_the_whole_or_is_left_to_it() {
+        let chain = "name = \"c\"\n[[inertia]]\nname = \"a\"\ninertia = 1.0\n[operating]\nrated_speed_rpm = 100.0\n\
+                     min_speed_rpm = 50.0\nmax_speed_rpm = 110.0\n[[inertia]]\nname = \"b\"\ninertia = 2\n\
+                     [[shaft]]\nname = \"s\"\nfrom = \"a\"\nto = \"b\"\nstiffness = 1e6\n";
+        let raw = read_in_pieces(chain).expect("a plain chain is read in pieces");
+        assert_eq!(format!("{raw:?}"), format!("{:?}", toml::from_str::<ModelFile>(chain).unwrap()));
+        // a `[` line inside a multi-line string that the rest would close again, a sub-table of an element, a
+        // header written otherwise, an unknown key, a `[` line inside an element's array: left to the whole file
+        let sub_table = format!("{chain}[inertia.x]\ny = 1\n");
+        let other_header = chain.replace("[[shaft]]", "[[ shaft ]]");
+        let unknown = chain.replace("stiffness = 1e6", "stiffness = 1e6\nstifness = 1");
+        let array = chain.replace("inertia = 2", "inertia = [\n[2]]");
+        let string = "name = '''\n[[inertia]]\nname = \"a\"\ninertia = 1.0\n[operating]\nx = '''\n";
+        for text in [string, &sub_table, &other_header, &unknown, &array] {
+            assert!(read_in_pieces(text).is_none(), "{text}");
+        }
     }
 }
