@@ -158,14 +158,40 @@ impl LdltLanes {
         }
         let mut out = [f64::INFINITY; LANES];
         let (cp, ri) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        // the lanes whose bound does not settle them get the residual r = b − Z·x, in the original ordering with
+        // x still in the pivot ordering, all of them in one pass (each lane's operations in the scalar order)
+        let measured: [bool; LANES] = std::array::from_fn(|l| self.ok[l] && self.bound[l] > skip_below);
+        let mut bnorm = [0.0f64; LANES];
+        let mut xnorm = [0.0f64; LANES];
+        if measured.iter().any(|&m| m) {
+            let r = &mut self.residual;
+            for (i, ri) in r.iter_mut().enumerate() {
+                for l in 0..LANES {
+                    ri[l] = b[l][i];
+                    bnorm[l] = bnorm[l].max(abs1(b[l][i]));
+                }
+            }
+            for j in 0..s.n {
+                let xj = x[s.perm_inv[j]];
+                for l in 0..LANES {
+                    xnorm[l] = xnorm[l].max(abs1(xj[l]));
+                }
+                for p in cp[j]..cp[j + 1] {
+                    let row = &mut r[ri[p]];
+                    for l in 0..LANES {
+                        row[l] -= values[l][p] * xj[l];
+                    }
+                }
+            }
+        }
         for l in 0..LANES {
             if !self.ok[l] {
                 continue;
             }
-            if self.bound[l] <= skip_below {
-                for k in 0..s.n {
-                    b[l][s.perm[k]] = x[k][l];
-                }
+            for k in 0..s.n {
+                b[l][s.perm[k]] = x[k][l];
+            }
+            if !measured[l] {
                 out[l] = if x.iter().all(|v| v[l].re.is_finite() && v[l].im.is_finite()) {
                     self.bound[l]
                 } else {
@@ -173,27 +199,13 @@ impl LdltLanes {
                 };
                 continue;
             }
-            // residual r = b − Z·x, in the original ordering, with x still in the pivot ordering
-            let r = &mut self.residual;
-            for (ri, bi) in r.iter_mut().zip(b[l].iter()) {
-                ri[l] = *bi;
-            }
-            let bnorm = b[l].iter().map(|v| abs1(*v)).fold(0.0, f64::max);
-            let mut xnorm = 0.0f64;
-            for j in 0..s.n {
-                let xj = x[s.perm_inv[j]][l];
-                xnorm = xnorm.max(abs1(xj));
-                for p in cp[j]..cp[j + 1] {
-                    r[ri[p]][l] -= values[l][p] * xj;
-                }
-            }
-            for k in 0..s.n {
-                b[l][s.perm[k]] = x[k][l];
-            }
-            let rnorm = r.iter().map(|v| abs1(v[l])).fold(0.0, f64::max);
-            let denom = self.norm[l] * xnorm + bnorm;
-            out[l] =
-                if !(rnorm.is_finite() && xnorm.is_finite()) || denom == 0.0 { f64::INFINITY } else { rnorm / denom };
+            let rnorm = self.residual.iter().map(|v| abs1(v[l])).fold(0.0, f64::max);
+            let denom = self.norm[l] * xnorm[l] + bnorm[l];
+            out[l] = if !(rnorm.is_finite() && xnorm[l].is_finite()) || denom == 0.0 {
+                f64::INFINITY
+            } else {
+                rnorm / denom
+            };
         }
         out
     }
