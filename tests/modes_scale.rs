@@ -125,8 +125,8 @@ fn damped_chain_of_2000_inertias_non_proportional_equals_the_dense_qep_to_1e9() 
     assert!(rel <= 5e-9, "decay rate {} against the dense {} (relative {rel:e})", r.real_eigenvalues[1], real[1]);
 }
 
-/// The 1 000 000-inertia chain (issue 12 target: under 60 s and 4 GB for 30 + 30 modes): built in process (the
-/// TOML of such a chain is 143 MiB, above the CLI's 64 MiB input limit). Ignored: minutes on a loaded machine;
+/// The 1 000 000-inertia chain (issue 12 target: under 60 s and 4 GB for 30 + 30 modes): built in process, so the
+/// figure is the solver's alone (the CLI reads such a 135 MiB TOML too, in pieces, in about 10 s). Ignored: a minute;
 /// run with `cargo test --release --test modes_scale -- --ignored --nocapture`.
 #[test]
 #[ignore]
