@@ -182,3 +182,32 @@ fn relative_dampers_only_give_the_closed_form_damped_pairs_and_an_exact_double_z
         assert!(err <= 1e-9, "pair {mode}: {} against {exact} (relative {err:e})", m.eigenvalue);
     }
 }
+
+/// Runs `f` on a pool of `threads` threads.
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap_or_else(|e| panic!("{e}")).install(f)
+}
+
+#[test]
+fn undamped_modes_of_the_10000_inertia_chain_are_bit_identical_on_one_and_two_threads() {
+    // the pairs are checked, judged and refined on several threads, each pair on its own: the thread count
+    // must not change a bit of any frequency, residual, vector or shape
+    let asm = chain(10_000, 10.0, 1.0e6, false);
+    let run = |threads| on_threads(threads, || undamped_modes(&asm, 30, &ModeOptions::default()).unwrap());
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.len(), 30);
+    assert_eq!(one.len(), two.len());
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (j, (a, b)) in one.iter().zip(&two).enumerate() {
+        assert_eq!(a.omega.to_bits(), b.omega.to_bits(), "mode {j}: ω");
+        assert_eq!(a.residual.to_bits(), b.residual.to_bits(), "mode {j}: residual");
+        assert_eq!(bits(&a.vector), bits(&b.vector), "mode {j}: vector");
+        assert_eq!(bits(&a.shape), bits(&b.shape), "mode {j}: shape");
+        assert_eq!(a.rigid, b.rigid);
+    }
+    // and they are the chain's modes (closed form), so the comparison is not between two wrong answers
+    for (mode, m) in one.iter().enumerate().skip(1) {
+        let exact = closed_form(10_000, 10.0, 1.0e6, mode);
+        assert!((m.omega - exact).abs() <= 1e-9 * exact, "mode {mode}: {} against {exact}", m.omega);
+    }
+}

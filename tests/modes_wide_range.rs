@@ -470,3 +470,36 @@ fn cli_modes_on_a_1e9_end_mass_reports_residuals_below_1e_10_and_the_grounded_fr
         assert!((a - b).abs() / a < 1e-5, "ground {a} Hz vs 1e9 mass {b} Hz");
     }
 }
+
+#[test]
+fn lanczos_path_wide_range_chain_modes_are_bit_identical_on_one_and_two_threads() {
+    // a 450-DOF free chain over 15 decades: its pairs are refined (corrected solves, clusters), the groups of
+    // pairs on several threads; the thread count must not change a bit of any result
+    let mut rng = Rng(0x5151_2727_abab_3939);
+    let chain = Chain::random(&mut rng, 450, false, 0.5);
+    let asm = chain.assembly();
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap_or_else(|e| panic!("{e}"))
+            .install(|| undamped_modes(&asm, 12, &ModeOptions::default()).unwrap_or_else(|e| panic!("{e}")))
+    };
+    let (one, two) = (run(1), run(2));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(one.len(), 12);
+    for (j, (a, b)) in one.iter().zip(&two).enumerate() {
+        assert_eq!(a.omega.to_bits(), b.omega.to_bits(), "mode {j}: ω");
+        assert_eq!(a.residual.to_bits(), b.residual.to_bits(), "mode {j}: residual");
+        assert_eq!(bits(&a.vector), bits(&b.vector), "mode {j}: vector");
+        assert_eq!(bits(&a.shape), bits(&b.shape), "mode {j}: shape");
+    }
+    // against the Sturm reference, so that the two runs are not equally wrong
+    for (j, (mode, exact)) in one.iter().zip(chain.sturm_frequencies()).enumerate().skip(1) {
+        assert!(
+            (mode.omega - exact).abs() <= LANCZOS_FREQUENCY_TOL * exact,
+            "mode {j}: {} against {exact}",
+            mode.omega
+        );
+    }
+}

@@ -69,14 +69,25 @@ impl Pattern {
     }
 
     /// y += A·x for values `a` on this pattern.
+    ///
+    /// The hottest loop of the eigensolvers (every M- and K-product): the slices are cut to their lengths once,
+    /// so that the inner loop over a column is the row index, the value and one unchecked update of y.
+    ///
+    /// # Panics
+    /// When `a` is shorter than nnz or `x`, `y` shorter than n.
     pub fn mul_add<T>(&self, a: &[T], x: &[T], y: &mut [T])
     where
         T: Copy + std::ops::Mul<Output = T> + std::ops::AddAssign,
     {
-        for (j, &xj) in x[..self.n].iter().enumerate() {
-            let r = self.col_ptr[j]..self.col_ptr[j + 1];
-            for (&i, &v) in self.row_idx[r.clone()].iter().zip(&a[r]) {
-                y[i] += v * xj;
+        let nnz = self.row_idx.len();
+        let (a, rows, x, y) = (&a[..nnz], &self.row_idx[..], &x[..self.n], &mut y[..self.n]);
+        for (w, &xj) in self.col_ptr.windows(2).zip(x) {
+            let (start, end) = (w[0], w[1]);
+            for (&i, &v) in rows[start..end].iter().zip(&a[start..end]) {
+                debug_assert!(i < y.len());
+                // SAFETY: every row index is below n (`Pattern::new` asserts it, and the fields are private),
+                // and y has been cut to length n above.
+                unsafe { *y.get_unchecked_mut(i) += v * xj };
             }
         }
     }

@@ -13,10 +13,11 @@
 //! the factorisation preconditions (`Shifted::solve`), so the operator is the elements' one.
 //!
 //! σ is a fifth of the lowest non-zero eigenvalue, estimated by short Lanczos probes (the scale of the
-//! spectrum, not of one DOF's k_ii/m_ii). Every flexible pair is then refined by Newton steps on the pencil
-//! whose residual is built from the caller's element forces ([`Elementwise`]): the assembled K is rounded
-//! (k_ii = Σ k_e), which with stiffnesses over many decades moves the softest eigenvalues by up to 1e-2
-//! relative; the refined ones keep the elements' relative accuracy.
+//! spectrum, not of one DOF's k_ii/m_ii). Every flexible pair that an a posteriori bound from its element
+//! residual does not show to be the elements' eigenpair already (`Accuracy`) is then refined by Newton steps
+//! on the pencil whose residual is built from the caller's element forces ([`Elementwise`]): the assembled K
+//! is rounded (k_ii = Σ k_e), which with stiffnesses over many decades moves the softest eigenvalues by up to
+//! 1e-2 relative; the refined ones keep the elements' relative accuracy.
 //!
 //! Every returned pair is M-normalised, its eigenvalue is the Rayleigh quotient of its vector, and its relative
 //! residual ‖Kx − λMx‖₂/(‖K‖_F‖x‖₂) is returned with it. That definition is kept on purpose: it does not change
@@ -34,15 +35,18 @@
 use super::{Pattern, SparseLdltReal, SparseLuReal, dense};
 use crate::error::ComputeError;
 use faer::{Mat, Par, Side};
+use rayon::prelude::*;
 
 /// Largest dimension solved densely [-].
 pub const DENSE_LIMIT: usize = 400;
 
 /// xᵀKx/2 of a vector, computed without cancellation by the caller (element by element) \[J\].
-pub type Energy<'a> = dyn Fn(&[f64]) -> f64 + 'a;
+/// `Sync`: the pairs are checked and refined on several threads.
+pub type Energy<'a> = dyn Fn(&[f64]) -> f64 + Sync + 'a;
 
-/// K·x of a vector, summed element by element by the caller (no rounding of k_ii = Σ k_e) [N·m].
-pub type Apply<'a> = dyn Fn(&[f64]) -> Vec<f64> + 'a;
+/// K·x of a vector, summed element by element by the caller (no rounding of k_ii = Σ k_e) [N·m]; `Sync` as
+/// [`Energy`].
+pub type Apply<'a> = dyn Fn(&[f64]) -> Vec<f64> + Sync + 'a;
 
 /// K as the caller's elements see it: what the assembled values lose to rounding is kept here.
 pub struct Elementwise<'a> {
@@ -120,13 +124,29 @@ pub fn lowest_with_extra(
     } else {
         lanczos_lowest(&shifted, sigma, count, extra, None)?.into_iter().map(|p| p.vector).collect()
     };
+    // the Lanczos operator's own shift and Cholesky, and whether its solves were corrected (the same decision
+    // as inside `lanczos_lowest`: same σ, same factorisation, same test vectors): what tells which pairs are
+    // already the elements' (`Accuracy`)
+    let accuracy = match (n > DENSE_LIMIT, elements) {
+        (true, Some(_)) => match ShiftedSolver::new(pattern, &ks, &ms, sigma)? {
+            (s, ShiftedSolver::Cholesky(mut llt, nn)) => {
+                let mut solver = ShiftedSolver::Cholesky(llt, nn);
+                let corrected = shifted.misrepresents(s, &mut |x| solver.solve_in_place(x))?;
+                let ShiftedSolver::Cholesky(l, _) = solver else { unreachable!("built as a Cholesky") };
+                llt = l;
+                Some(Accuracy { shifted: &shifted, d: &d, s, llt, corrected })
+            }
+            _ => None,
+        },
+        _ => None,
+    };
     let mut vectors: Vec<Vec<f64>> =
-        scaled.into_iter().map(|y| y.iter().zip(&d).map(|(yi, di)| yi * di).collect()).collect();
+        scaled.into_par_iter().map(|y| y.iter().zip(&d).map(|(yi, di)| yi * di).collect()).collect();
     let extras = vectors.split_off(count.min(vectors.len()));
     let pencil = Pencil { pattern, k, m, elements, knorm: pattern.frobenius(k).max(f64::MIN_POSITIVE) };
-    let mut pairs: Vec<SymPair> = vectors.into_iter().map(|x| pencil.pair(x)).collect();
+    let mut pairs: Vec<SymPair> = vectors.into_par_iter().map(|x| pencil.pair(x)).collect();
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
-    pencil.refine(&mut pairs, sigma)?;
+    pencil.refine(&mut pairs, sigma, accuracy.as_ref())?;
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
     Ok((pairs, extras))
 }
@@ -174,7 +194,8 @@ impl Pencil<'_, '_> {
     }
 
     /// Newton refinement (Olsen's correction, the Jacobi–Davidson correction equation solved with the LU of the
-    /// assembled K − λM) of every flexible pair, and of rigid-body pairs above [`REFINE_ABOVE`].
+    /// assembled K − λM) of every flexible pair that `accuracy` does not find settled already (see
+    /// [`Accuracy`]; all of them on the dense path), and of rigid-body pairs above [`REFINE_ABOVE`].
     ///
     /// Why: the assembled K is rounded (k_ii = Σ k_e to ε·max k_e), and with stiffnesses over many decades its
     /// lowest eigenvalues can differ from the elements' by 1e-2 relative although every normwise residual is
@@ -189,62 +210,159 @@ impl Pencil<'_, '_> {
     /// neighbour), is M-orthogonalised against the lower, already refined pairs of its cluster (and, when it
     /// misses the tolerance, the rigid-body-like ones), stops when the correction grows (no convergence), and
     /// replaces the start only if its residual is not worse.
-    fn refine(&self, pairs: &mut [SymPair], sigma: f64) -> Result<(), ComputeError> {
-        let mut lu = Shifts { ldlt: SparseLdltReal::new(self.pattern)?, lu: None, pattern: self.pattern };
-        for i in 0..pairs.len() {
-            let rigid = pairs[i].value <= 1e-8 * sigma;
-            if rigid && pairs[i].residual <= REFINE_ABOVE {
+    ///
+    /// Threads: the rigid-body pairs first, in order; then the flexible pairs in groups that a deflation can
+    /// join, each group in order on one thread, the groups in parallel. Every pair's result depends only on
+    /// its own group and the rigid-body pairs, so it is the same bits for any thread count.
+    fn refine(&self, pairs: &mut [SymPair], sigma: f64, accuracy: Option<&Accuracy<'_>>) -> Result<(), ComputeError> {
+        let count = pairs.len();
+        let rigid: Vec<bool> = pairs.iter().map(|p| p.value <= 1e-8 * sigma).collect();
+        // flexible pairs that are already the elements' eigenpairs (see `Accuracy`): no Newton step
+        let settled: Vec<bool> = {
+            let view: &[SymPair] = pairs;
+            (0..count)
+                .into_par_iter()
+                .map(|i| !rigid[i] && accuracy.is_some_and(|a| a.settled(self, view, i)))
+                .collect()
+        };
+        // deflation set of pair i (see `refine_one`), among the candidates `among`, with their current values
+        let deflate = |view: &[SymPair], i: usize, among: &mut dyn Iterator<Item = usize>| -> Vec<usize> {
+            among
+                .filter(|&j| {
+                    let (vi, vj) = (view[i].value, view[j].value);
+                    j < i
+                        && ((vj - vi).abs() <= 1e-3 * vi.abs().max(vj.abs()).max(sigma)
+                            || (view[i].residual > REFINE_ABOVE && vj <= 1e-8 * vi))
+                })
+                .collect()
+        };
+        // rigid-body pairs first, in order: every flexible pair may be deflated against them
+        let mut shifts = None;
+        for i in (0..count).filter(|&i| rigid[i]) {
+            if pairs[i].residual <= REFINE_ABOVE {
                 continue;
             }
-            // M-orthogonal to the lower pairs of its cluster (nearly equal eigenvalues), so that a cluster does not
-            // collapse onto one vector; a pair that misses the tolerance also to the rigid-body-like ones below it,
-            // so that the correction cannot pull a soft mode onto the rigid-body mode. Not to all lower pairs: their
-            // own small errors would leak into this one.
-            let deflate: Vec<usize> = (0..i)
-                .filter(|&j| {
-                    let (vi, vj) = (pairs[i].value, pairs[j].value);
-                    (vj - vi).abs() <= 1e-3 * vi.abs().max(vj.abs()).max(sigma)
-                        || (pairs[i].residual > REFINE_ABOVE && vj <= 1e-8 * vi)
-                })
-                .collect();
-            // the correction's M-norm at a pair measures that pair's error (x is M-normalised): keep the pair
-            // with the shortest one, which also survives an iteration that wanders off before it stops
-            let mut current = pairs[i].clone();
-            let mut best = (pairs[i].clone(), f64::INFINITY);
-            // linear convergence at the assembled matrix's relative error: a few dozen steps at the very worst
-            for _ in 0..60 {
-                let Some(t) = self.correction(&mut lu, &current, sigma) else { break };
-                let step = dot(&t, &matvec(self.pattern, self.m, &t)).sqrt();
-                if step < best.1 {
-                    best = (current.clone(), step);
-                } else if step > 2.0 * best.1 {
-                    // a linear rate near 1 lets rounding lengthen a step a little: only a clear growth stops
-                    break;
-                }
-                let mut z: Vec<f64> = current.vector.iter().zip(&t).map(|(x, t)| x + t).collect();
-                for xj in deflate.iter().map(|&j| &pairs[j].vector) {
-                    let h = dot(&matvec(self.pattern, self.m, xj), &z);
-                    z.iter_mut().zip(xj).for_each(|(zi, xi)| *zi -= h * xi);
-                }
-                let candidate = self.pair(z);
-                // still the same mode: most of its M-weight along the starting vector (the starting eigenvalues
-                // can be too far off to tell neighbours apart, the vectors are not)
-                let overlap = dot(&matvec(self.pattern, self.m, &pairs[i].vector), &candidate.vector).abs();
-                if overlap < std::f64::consts::FRAC_1_SQRT_2 {
-                    break;
-                }
-                current = candidate;
-                // below a few ε the vector no longer moves: the corrected pair is the answer
-                if step <= 1e-14 {
-                    best = (current.clone(), step);
-                    break;
-                }
+            let d = deflate(pairs, i, &mut (0..i));
+            let lu = shifts_of(&mut shifts, self.pattern)?;
+            pairs[i] = self.refine_one(lu, &pairs[i], d.iter().map(|&j| pairs[j].vector.as_slice()), sigma);
+        }
+        // flexible pairs in groups that a deflation can join (clusters of nearly equal values, and a pair that
+        // misses the tolerance with the rigid-body-like pairs below it), by their starting values: a group is
+        // refined in order on one thread, the groups in parallel; a pair reads only its own group's pairs and
+        // the finished rigid-body ones, so the result does not depend on the thread count
+        let flexible: Vec<usize> = (0..count).filter(|&i| !rigid[i]).collect();
+        let mut root: Vec<usize> = (0..count).collect();
+        fn find(root: &mut [usize], mut i: usize) -> usize {
+            while root[i] != i {
+                root[i] = root[root[i]];
+                i = root[i];
             }
-            if best.0.residual <= pairs[i].residual.max(REFINE_ABOVE) {
-                pairs[i] = best.0;
+            i
+        }
+        for &i in &flexible {
+            for j in deflate(pairs, i, &mut flexible.iter().copied()) {
+                let (a, b) = (find(&mut root, i), find(&mut root, j));
+                root[a.max(b)] = a.min(b);
             }
         }
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        let mut slot = vec![usize::MAX; count];
+        for &i in &flexible {
+            let r = find(&mut root, i);
+            if slot[r] == usize::MAX {
+                slot[r] = groups.len();
+                groups.push(Vec::new());
+            }
+            groups[slot[r]].push(i);
+        }
+        groups.retain(|g| g.iter().any(|&i| !settled[i]));
+        let view: &[SymPair] = pairs;
+        let refined: Vec<Vec<(usize, SymPair)>> = groups
+            .par_iter()
+            .map_init(
+                || None,
+                |shifts: &mut Option<Shifts<'_>>, group| -> Result<Vec<(usize, SymPair)>, ComputeError> {
+                    let mut current: Vec<(usize, SymPair)> = Vec::with_capacity(group.len());
+                    for &i in group {
+                        if settled[i] {
+                            current.push((i, view[i].clone()));
+                            continue;
+                        }
+                        // the group's pairs as refined so far, the finished rigid-body ones
+                        let at = |j: usize| current.iter().find(|(c, _)| *c == j).map_or(&view[j], |(_, p)| p);
+                        let candidates = (0..i).filter(|&j| rigid[j] || current.iter().any(|(c, _)| *c == j));
+                        let (vi, ri) = (view[i].value, view[i].residual);
+                        let vectors: Vec<&[f64]> = candidates
+                            .filter(|&j| {
+                                let vj = at(j).value;
+                                (vj - vi).abs() <= 1e-3 * vi.abs().max(vj.abs()).max(sigma)
+                                    || (ri > REFINE_ABOVE && vj <= 1e-8 * vi)
+                            })
+                            .map(|j| at(j).vector.as_slice())
+                            .collect();
+                        let lu = shifts_of(shifts, self.pattern)?;
+                        let pair = self.refine_one(lu, &view[i], vectors.into_iter(), sigma);
+                        current.push((i, pair));
+                    }
+                    Ok(current)
+                },
+            )
+            .collect::<Result<_, _>>()?;
+        for (i, pair) in refined.into_iter().flatten() {
+            pairs[i] = pair;
+        }
         Ok(())
+    }
+
+    /// One pair's Newton refinement from `start`, M-orthogonal to the `deflate` vectors at every step.
+    ///
+    /// The deflation: M-orthogonal to the lower pairs of its cluster (nearly equal eigenvalues), so that a
+    /// cluster does not collapse onto one vector; a pair that misses the tolerance also to the rigid-body-like
+    /// ones below it, so that the correction cannot pull a soft mode onto the rigid-body mode. Not to all lower
+    /// pairs: their own small errors would leak into this one.
+    fn refine_one<'v>(
+        &self,
+        lu: &mut Shifts<'_>,
+        start: &SymPair,
+        deflate: impl Iterator<Item = &'v [f64]>,
+        sigma: f64,
+    ) -> SymPair {
+        let deflate: Vec<&[f64]> = deflate.collect();
+        // the correction's M-norm at a pair measures that pair's error (x is M-normalised): keep the pair
+        // with the shortest one, which also survives an iteration that wanders off before it stops
+        let mut current = start.clone();
+        let mut best = (start.clone(), f64::INFINITY);
+        let mstart = matvec(self.pattern, self.m, &start.vector);
+        // linear convergence at the assembled matrix's relative error: a few dozen steps at the very worst
+        for _ in 0..60 {
+            let Some(t) = self.correction(lu, &current, sigma) else { break };
+            let step = dot(&t, &matvec(self.pattern, self.m, &t)).sqrt();
+            if step < best.1 {
+                best = (current.clone(), step);
+            } else if step > 2.0 * best.1 {
+                // a linear rate near 1 lets rounding lengthen a step a little: only a clear growth stops
+                break;
+            }
+            let mut z: Vec<f64> = current.vector.iter().zip(&t).map(|(x, t)| x + t).collect();
+            for xj in &deflate {
+                let h = dot(&matvec(self.pattern, self.m, xj), &z);
+                z.iter_mut().zip(xj.iter()).for_each(|(zi, xi)| *zi -= h * xi);
+            }
+            let candidate = self.pair(z);
+            // still the same mode: most of its M-weight along the starting vector (the starting eigenvalues
+            // can be too far off to tell neighbours apart, the vectors are not)
+            let overlap = dot(&mstart, &candidate.vector).abs();
+            if overlap < std::f64::consts::FRAC_1_SQRT_2 {
+                break;
+            }
+            current = candidate;
+            // below a few ε the vector no longer moves: the corrected pair is the answer
+            if step <= 1e-14 {
+                best = (current.clone(), step);
+                break;
+            }
+        }
+        if best.0.residual <= start.residual.max(REFINE_ABOVE) { best.0 } else { start.clone() }
     }
 
     /// Olsen's correction t = −A⁻¹r + εA⁻¹Mx with A = K − λM (assembled), ε such that xᵀMt = 0; `None` when no
@@ -274,6 +392,122 @@ impl Pencil<'_, '_> {
             }
         }
         None
+    }
+}
+
+/// The refinement's factorisations, built on first need (symbolic analysis once per thread's run).
+fn shifts_of<'s, 'p>(
+    slot: &'s mut Option<Shifts<'p>>,
+    pattern: &'p Pattern,
+) -> Result<&'s mut Shifts<'p>, ComputeError> {
+    if slot.is_none() {
+        *slot = Some(Shifts { ldlt: SparseLdltReal::new(pattern)?, lu: None, pattern });
+    }
+    Ok(slot.as_mut().expect("just built"))
+}
+
+/// Largest bound on a Lanczos pair's relative eigenvalue error at which it is taken without Newton steps [-].
+/// The bound counts the vector's error only: the Rayleigh quotient's own rounding (a sum of n element energies,
+/// a few ε·√n relative) is what the refinement moved converged eigenvalues by (≤ 6e-14 on free chains of 10⁴
+/// and 10⁵ inertias, whose bounds were ≤ 2e-19), and the refinement does not remove it either.
+pub const SETTLED_VALUE: f64 = 1e-14;
+
+/// Largest bound on a Lanczos pair's vector error ‖x − u‖_M at which it is taken without Newton steps [-]:
+/// eight digits of every mode shape, beyond any plot or table, and far below what moves an eigenvalue
+/// (quadratically, [`SETTLED_VALUE`] is the binding bound for the frequencies).
+pub const SETTLED_VECTOR: f64 = 1e-8;
+
+/// What tells whether a Lanczos pair is already the elements' eigenpair: the operator's Cholesky P = K + sM of
+/// the scaled assembled pencil, and whether its solves were corrected to the elements' K.
+///
+/// Why: the Newton refinement costs a sparse LDLᵀ of K − λM per step per pair, two steps for a converged pair
+/// (one to move it by its error, one to see that it no longer moves), which on a free chain of 10⁶ inertias
+/// was the largest part of the undamped modes (140 s), for eigenvalues that moved by ≤ 6e-14 (measured at 10⁵).
+///
+/// The argument. Let x be M-normalised, λ = xᵀKx its Rayleigh quotient (element energies), r = Kx − λMx
+/// (element forces) and x = Σ c_j u_j in the elements' M-orthonormal eigenvectors (λ_j). Then
+/// r = Σ c_j (λ_j − λ) M u_j, so u_jᵀr = c_j (λ_j − λ), and
+/// - λ − λ_i = Σ_{j≠i} c_j² (λ_j − λ_i) / Σ c_j²: the error is quadratic in the vector's, and
+///   |λ − λ_i| ≤ Σ_{j≠i} c_j² |λ_j − λ|;
+/// - ‖x − c_i u_i‖²_M = Σ_{j≠i} c_j².
+///
+/// The other computed pairs x_j stand for their u_j: their terms are (x_jᵀr)²/|λ_j − λ| and
+/// (x_jᵀr/(λ_j − λ))². What remains of r, r' = r − Σ_j (x_jᵀr) M x_j, lies along eigenvectors whose
+/// eigenvalues are above the highest computed one λ_top (the Lanczos pairs are the lowest), where
+/// (λ_j + s)/(λ_j − λ) ≤ G = (λ_top + s)/(λ_top − λ); with t = (K + sM)⁻¹r',
+/// Σ c_j² |λ_j − λ| ≤ G·r'ᵀt and Σ c_j² ≤ G²·‖t‖²_M over them. The highest pair has no such bound (its upper
+/// neighbour is unknown) and is always refined; a near neighbour makes the computed terms large, so a cluster is
+/// refined as before. t is the operator's own solve: the Cholesky of the assembled values when Lanczos found
+/// them faithful (`Shifted::misrepresents`: they then differ from the elements' K + sM by no more than the
+/// solve's rounding, ≤ 1e-4 relative, which is all the bound then loses), and corrected to the elements' K by
+/// conjugate gradients (`Shifted::solve`) when Lanczos' solves were. A pair is settled when its residual is at
+/// most [`REFINE_ABOVE`] and the bounds are below [`SETTLED_VALUE`]·λ and [`SETTLED_VECTOR`]; otherwise it is
+/// refined exactly as before. Measured on a free chain of 10⁵ inertias: vector bounds 1.5e-11 … 2.2e-10, the
+/// lengths of the first Newton steps they replace (1.4e-11 … 2.2e-10). Cost: one solve and a product with the
+/// computed vectors per pair, against two factorisations and four solves.
+struct Accuracy<'a> {
+    /// The scaled pencil (D K D, D M D), with the elements' K·y.
+    shifted: &'a Shifted<'a>,
+    /// D = diag(m_ii)^-1/2.
+    d: &'a [f64],
+    /// The operator's shift [rad²/s²].
+    s: f64,
+    llt: faer::sparse::linalg::solvers::Llt<usize, f64>,
+    /// The solves were corrected to the elements' K.
+    corrected: bool,
+}
+
+impl Accuracy<'_> {
+    /// Whether flexible pair `i` of `pairs` (ascending) is the elements' eigenpair to [`SETTLED_VALUE`] and
+    /// [`SETTLED_VECTOR`] (see the type's documentation).
+    fn settled(&self, pencil: &Pencil<'_, '_>, pairs: &[SymPair], i: usize) -> bool {
+        use faer::prelude::Solve;
+        let pair = &pairs[i];
+        if i + 1 >= pairs.len() || pair.residual > REFINE_ABOVE || pair.value.is_nan() || pair.value <= 0.0 {
+            return false;
+        }
+        let (lambda, s) = (pair.value, self.s);
+        let mut r = pencil.residual_vector(lambda, &pair.vector);
+        // the computed pairs' components, directly: c_j (λ_j − λ) = x_jᵀr; r keeps the rest (r − M X h)
+        let mut value_bound = 0.0;
+        let mut vector_bound = 0.0;
+        let mut xh = vec![0.0; r.len()];
+        for other in pairs.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, p)| p) {
+            let h = dot(&other.vector, &r);
+            let gap = (other.value - lambda).abs();
+            if gap.is_nan() || gap <= 0.0 {
+                return false;
+            }
+            value_bound += h * h / gap;
+            vector_bound += (h / gap) * (h / gap);
+            xh.iter_mut().zip(&other.vector).for_each(|(y, x)| *y += h * x);
+        }
+        let mxh = matvec(pencil.pattern, pencil.m, &xh);
+        r.iter_mut().zip(&mxh).for_each(|(ri, mi)| *ri -= mi);
+        // the others lie above the highest computed value: G = (λ_top + s)/(λ_top − λ)
+        let top = pairs[pairs.len() - 1].value;
+        let g = (top + s) / (top - lambda);
+        if !(g.is_finite() && g > 0.0) {
+            return false;
+        }
+        let n = self.d.len();
+        let rs: Vec<f64> = r.iter().zip(self.d).map(|(ri, di)| ri * di).collect();
+        let mut precondition = |v: &mut [f64]| -> Result<(), ComputeError> {
+            self.llt.solve_in_place(faer::MatMut::from_column_major_slice_mut(v, n, 1));
+            Ok(())
+        };
+        let mut t = rs.clone();
+        let _ = precondition(&mut t);
+        if self.corrected {
+            match self.shifted.solve(s, &rs, t, &mut precondition) {
+                Ok(z) => t = z,
+                Err(_) => return false,
+            }
+        }
+        value_bound += g * dot(&rs, &t).abs();
+        vector_bound += g * g * dot(&t, &matvec(self.shifted.pattern, self.shifted.m, &t)).max(0.0);
+        let vector_bound = vector_bound.sqrt();
+        value_bound <= SETTLED_VALUE * lambda && vector_bound <= SETTLED_VECTOR
     }
 }
 
@@ -337,6 +571,7 @@ fn spectral_shift(pattern: &Pattern, k: &[f64], m: &[f64], count: usize, rigid: 
         }
         let next = 0.2 * first;
         let settled = (0.5..=2.0).contains(&(next / sigma));
+
         sigma = next;
         if settled {
             break;

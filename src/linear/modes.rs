@@ -12,6 +12,7 @@ use crate::la::Pattern;
 use crate::la::qep::Qep;
 use crate::la::sym_eigen;
 use faer::c64;
+use rayon::prelude::*;
 
 /// Options of a modal analysis.
 #[derive(Debug, Clone)]
@@ -140,8 +141,14 @@ fn undamped_with_extra(
         Ok(solve_with(omega, want, 0)?.0)
     };
     let (base, extra_vectors) = solve_with(0.0, count, extra)?;
-    let mut out = Vec::with_capacity(count);
+    let mut checked = Vec::with_capacity(count);
     let flexible_scale = base.iter().skip(asm.rigid_modes).map(|p| p.value).find(|v| *v > 0.0).unwrap_or(1.0);
+    // |K| for the rigid-body check, built once
+    let abs_k: Vec<f64> = if asm.rigid_modes > 0 {
+        asm.stiffness_damping(opts.speed, 0.0).0.iter().map(|v| v.abs()).collect()
+    } else {
+        Vec::new()
+    };
     for (j, pair) in base.into_iter().enumerate() {
         let rigid = j < asm.rigid_modes;
         let (mut pair, mut iterations) = (pair, 0usize);
@@ -149,9 +156,7 @@ fn undamped_with_extra(
             // ≈ 0 against the first flexible mode, or against what K's own rounding makes of a zero eigenvalue
             // at this vector (k_ii = Σ k_e is rounded to ε·|K|): ε|x|ᵀ|K||x|/xᵀMx, which a soft first mode in a
             // model with stiff springs can exceed
-            let (k, _) = asm.stiffness_damping(opts.speed, 0.0);
             let abs_x: Vec<f64> = pair.vector.iter().map(|v| v.abs()).collect();
-            let abs_k: Vec<f64> = k.iter().map(|v| v.abs()).collect();
             let xkx_abs: f64 = sym_eigen::matvec(pattern, &abs_k, &abs_x).iter().zip(&abs_x).map(|(a, b)| a * b).sum();
             let xmx: f64 =
                 sym_eigen::matvec(pattern, asm.mass(), &pair.vector).iter().zip(&pair.vector).map(|(a, b)| a * b).sum();
@@ -198,19 +203,28 @@ fn undamped_with_extra(
                 tolerance: opts.residual_tolerance,
             });
         }
-        let angles = asm.node_angles(&pair.vector);
-        let big = angles.iter().copied().fold(0.0f64, |m, a| if a.abs() > m.abs() { a } else { m });
-        let shape = angles.iter().map(|a| if big != 0.0 { a / big } else { 0.0 }).collect();
-        out.push(UndampedMode {
+        checked.push((pair, rigid, iterations));
+    }
+    // the mode shapes, each on its own (any thread count gives the same bits)
+    let out = checked
+        .into_par_iter()
+        .map(|(pair, rigid, iterations)| UndampedMode {
             omega: if rigid { 0.0 } else { pair.value.sqrt() },
             rigid,
-            shape,
+            shape: unit_shape(asm.node_angles(&pair.vector)),
             vector: pair.vector,
             residual: pair.residual,
             iterations,
-        });
-    }
+        })
+        .collect();
     Ok((out, extra_vectors))
+}
+
+/// Node angles scaled so that the largest absolute angle is +1.
+fn unit_shape(mut angles: Vec<f64>) -> Vec<f64> {
+    let big = angles.iter().copied().fold(0.0f64, |m, a| if a.abs() > m.abs() { a } else { m });
+    angles.iter_mut().for_each(|a| *a = if big != 0.0 { *a / big } else { 0.0 });
+    angles
 }
 
 /// Fixed point ω = Im λ(ω) by polishing one pair with the couplings re-evaluated at each ω; `None` when it
