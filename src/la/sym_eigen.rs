@@ -119,10 +119,16 @@ pub fn lowest_with_extra(
         }
     });
     let shifted = Shifted { pattern, k: &ks, m: &ms, elements: scaled_apply.as_ref().map(|f| f as &Apply<'_>) };
+    // when Ritz vectors beyond `count` are wanted anyway, the first of them converged too: the highest
+    // returned pair then has a computed upper neighbour, so that `Accuracy` can bound it like the others
+    let neighbour = usize::from(n > DENSE_LIMIT && extra > 0 && elements.is_some());
     let scaled = if n <= DENSE_LIMIT {
         dense_lowest(&shifted, sigma, count + extra)?
     } else {
-        lanczos_lowest(&shifted, sigma, count, extra, None)?.into_iter().map(|p| p.vector).collect()
+        lanczos_lowest(&shifted, sigma, count + neighbour, extra - neighbour, None)?
+            .into_iter()
+            .map(|p| p.vector)
+            .collect()
     };
     // the Lanczos operator's own shift and Cholesky, and whether its solves were corrected (the same decision
     // as inside `lanczos_lowest`: same σ, same factorisation, same test vectors): what tells which pairs are
@@ -142,12 +148,16 @@ pub fn lowest_with_extra(
     };
     let mut vectors: Vec<Vec<f64>> =
         scaled.into_par_iter().map(|y| y.iter().zip(&d).map(|(yi, di)| yi * di).collect()).collect();
-    let extras = vectors.split_off(count.min(vectors.len()));
+    let mut extras = vectors.split_off((count + neighbour).min(vectors.len()));
     let pencil = Pencil { pattern, k, m, elements, knorm: pattern.frobenius(k).max(f64::MIN_POSITIVE) };
     let mut pairs: Vec<SymPair> = vectors.into_par_iter().map(|x| pencil.pair(x)).collect();
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
-    pencil.refine(&mut pairs, sigma, accuracy.as_ref())?;
+    pencil.refine(&mut pairs, sigma, accuracy.as_ref(), neighbour)?;
     pairs.sort_by(|a, b| a.value.total_cmp(&b.value));
+    if pairs.len() > count {
+        // the neighbour is still the first extra vector (M-normalised, as it came)
+        extras.insert(0, pairs.pop().expect("count + 1 pairs").vector);
+    }
     Ok((pairs, extras))
 }
 
@@ -214,7 +224,15 @@ impl Pencil<'_, '_> {
     /// Threads: the rigid-body pairs first, in order; then the flexible pairs in groups that a deflation can
     /// join, each group in order on one thread, the groups in parallel. Every pair's result depends only on
     /// its own group and the rigid-body pairs, so it is the same bits for any thread count.
-    fn refine(&self, pairs: &mut [SymPair], sigma: f64, accuracy: Option<&Accuracy<'_>>) -> Result<(), ComputeError> {
+    ///
+    /// The highest `neighbours` pairs are only the others' neighbours (not returned): never refined.
+    fn refine(
+        &self,
+        pairs: &mut [SymPair],
+        sigma: f64,
+        accuracy: Option<&Accuracy<'_>>,
+        neighbours: usize,
+    ) -> Result<(), ComputeError> {
         let count = pairs.len();
         let rigid: Vec<bool> = pairs.iter().map(|p| p.value <= 1e-8 * sigma).collect();
         // flexible pairs that are already the elements' eigenpairs (see `Accuracy`): no Newton step
@@ -222,7 +240,7 @@ impl Pencil<'_, '_> {
             let view: &[SymPair] = pairs;
             (0..count)
                 .into_par_iter()
-                .map(|i| !rigid[i] && accuracy.is_some_and(|a| a.settled(self, view, i)))
+                .map(|i| i + neighbours >= count || (!rigid[i] && accuracy.is_some_and(|a| a.settled(self, view, i))))
                 .collect()
         };
         // deflation set of pair i (see `refine_one`), among the candidates `among`, with their current values
@@ -435,9 +453,10 @@ pub const SETTLED_VECTOR: f64 = 1e-8;
 /// (x_jᵀr/(λ_j − λ))². What remains of r, r' = r − Σ_j (x_jᵀr) M x_j, lies along eigenvectors whose
 /// eigenvalues are above the highest computed one λ_top (the Lanczos pairs are the lowest), where
 /// (λ_j + s)/(λ_j − λ) ≤ G = (λ_top + s)/(λ_top − λ); with t = (K + sM)⁻¹r',
-/// Σ c_j² |λ_j − λ| ≤ G·r'ᵀt and Σ c_j² ≤ G²·‖t‖²_M over them. The highest pair has no such bound (its upper
-/// neighbour is unknown) and is always refined; a near neighbour makes the computed terms large, so a cluster is
-/// refined as before. t is the operator's own solve: the Cholesky of the assembled values when Lanczos found
+/// Σ c_j² |λ_j − λ| ≤ G·r'ᵀt and Σ c_j² ≤ G²·‖t‖²_M over them. The highest computed pair has no such bound
+/// (its upper neighbour is unknown) and is refined, or, when extra Ritz vectors are wanted, is a converged
+/// neighbour computed for the purpose and not returned; a near neighbour makes the computed terms large, so a
+/// cluster is refined as before. t is the operator's own solve: the Cholesky of the assembled values when Lanczos found
 /// them faithful (`Shifted::misrepresents`: they then differ from the elements' K + sM by no more than the
 /// solve's rounding, ≤ 1e-4 relative, which is all the bound then loses), and corrected to the elements' K by
 /// conjugate gradients (`Shifted::solve`) when Lanczos' solves were. A pair is settled when its residual is at
