@@ -182,3 +182,43 @@ fn relative_dampers_only_give_the_closed_form_damped_pairs_and_an_exact_double_z
         assert!(err <= 1e-9, "pair {mode}: {} against {exact} (relative {err:e})", m.eigenvalue);
     }
 }
+
+/// The damped modes do not depend on the number of threads: the projection's tall products are summed over
+/// fixed blocks of rows and its per-column work (sparse products, preconditioner solves, residuals) is one
+/// column per task, so one and two threads give the same bits. 20 000 inertias: more than one block of rows.
+#[test]
+fn damped_modes_of_a_20000_inertia_chain_are_bit_identical_on_one_and_two_threads() {
+    let n = 20_000;
+    let mut b = Model::builder("chain 2e4");
+    for i in 0..n {
+        b = b.damped_node(format!("n{i}"), 10.0, 0.5 + 0.1 * (i % 3) as f64);
+    }
+    for i in 0..n - 1 {
+        b = b.damped_shaft(format!("s{i}"), format!("n{i}"), format!("n{}", i + 1), 1.0e6, 20.0 + 3.0 * (i % 5) as f64);
+    }
+    let asm = Assembly::new(&b.build().unwrap_or_else(|e| panic!("{e}")));
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap_or_else(|e| panic!("{e}"));
+        pool.install(|| modes(&asm, &ModeOptions { count: Some(12), ..ModeOptions::default() }))
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.damped.len(), 12);
+    let bits = |z: &c64| (z.re.to_bits(), z.im.to_bits());
+    for (i, (a, b)) in one.damped.iter().zip(&two.damped).enumerate() {
+        assert!(a.residual <= 1e-10, "pair {}: residual {:e}", i + 1, a.residual);
+        assert_eq!(
+            bits(&a.eigenvalue),
+            bits(&b.eigenvalue),
+            "pair {}: {} against {}",
+            i + 1,
+            a.eigenvalue,
+            b.eigenvalue
+        );
+        assert_eq!(a.residual.to_bits(), b.residual.to_bits(), "pair {}: residual", i + 1);
+        assert_eq!(a.vector.len(), b.vector.len());
+        assert!(a.vector.iter().zip(&b.vector).all(|(x, y)| bits(x) == bits(y)), "pair {}: vector", i + 1);
+    }
+    let real = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    assert_eq!(real(&one.real_eigenvalues), real(&two.real_eigenvalues));
+}

@@ -83,8 +83,8 @@ impl Qep<'_> {
         &self,
         sigma: f64,
         pairs: usize,
-        start: &[Vec<f64>],
-        precondition: &mut super::Precondition<'_>,
+        start: &[&[f64]],
+        precondition: &super::Precondition<'_>,
     ) -> Result<Vec<QepPair>, ComputeError> {
         let found = self.nearest_projected(sigma, pairs, start, precondition)?;
         let Some(found) = found else {
@@ -379,9 +379,14 @@ impl Qep<'_> {
 
     /// ‖Q(λ)x‖₂/(‖K‖_F‖x‖₂).
     pub fn residual(&self, lam: c64, x: &[c64]) -> f64 {
-        let qv: Vec<c64> = (0..self.k.len()).map(|p| lam * lam * self.m[p] + lam * self.c[p] + self.k[p]).collect();
+        // Q(λ)'s entries formed on the fly (no n-sized copy of the values per pair)
+        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
         let mut r = vec![c64::new(0.0, 0.0); x.len()];
-        self.pattern.mul_add(&qv, x, &mut r);
+        for (j, &xj) in x[..self.pattern.n()].iter().enumerate() {
+            for p in col_ptr[j]..col_ptr[j + 1] {
+                r[row_idx[p]] += (lam * lam * self.m[p] + lam * self.c[p] + self.k[p]) * xj;
+            }
+        }
         normc(&r) / (self.pattern.frobenius(self.k).max(f64::MIN_POSITIVE) * normc(x))
     }
 }

@@ -17,7 +17,13 @@
 //! 3. a pair is settled when its Ritz value moves by less than [`SETTLED`] (relative) between rounds.
 //!
 //! Memory is O(n·dim V) with dim V ≤ [`MAX_DIM`]; the caller reports each pair's residual as for the other
-//! route and polishes a pair that misses the tolerance. `None` means the subspace did not settle or did not
+//! route and polishes a pair that misses the tolerance. Each round costs O(n·dim V) per added column: the new
+//! columns are orthonormalised against V and projected (the projected matrices are extended, not rebuilt),
+//! and only the wanted pairs are lifted.
+//!
+//! Both cores: the tall products run over fixed blocks of [`ROWS`] rows (sums over blocks added in block
+//! order) and the per-column work (sparse products, preconditioner solves, residuals) one column per task, so
+//! every number is the same for any thread count. `None` means the subspace did not settle or did not
 //! hold enough pairs: the caller then takes the Arnoldi route.
 //!
 //! References: Voss (2004), "An Arnoldi method for nonlinear eigenvalue problems", BIT 44 (nonlinear
@@ -25,10 +31,12 @@
 
 use super::qep::{Qep, dense_shift_invert, select};
 use crate::error::ComputeError;
+use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par, c64};
+use rayon::prelude::*;
 
-/// z ← P⁻¹z with P symmetric positive definite (K + τM) [rad/N·m].
-pub type Precondition<'a> = dyn FnMut(&mut [f64]) -> Result<(), ComputeError> + 'a;
+/// z ← P⁻¹z with P symmetric positive definite (K + τM) [rad/N·m]. Called from several threads at once.
+pub type Precondition<'a> = dyn Fn(&mut [f64]) -> Result<(), ComputeError> + Sync + 'a;
 
 /// Most expansion rounds [-].
 const MAX_ROUNDS: usize = 10;
@@ -44,6 +52,56 @@ const SETTLED: f64 = 1e-11;
 /// A Ritz value that moves by less than this, relative, and no less than half its previous move, is at the
 /// rounding floor of the projected matrices (assembled K with a wide spectrum) and counts as settled [-].
 const FLOOR: f64 = 1e-9;
+
+/// Rows per block of the tall products (n × d by d × b, and n × d transposed by n × b): a fixed blocking,
+/// so that each sum is taken in the same order for any number of threads [-].
+const ROWS: usize = 8192;
+
+/// New columns projected onto K and C at a time: bounds the temporary products at 2·n·COLUMNS values [-].
+const COLUMNS: usize = 16;
+
+/// The (start, length) of each block of [`ROWS`] rows of 0..n.
+fn row_blocks(n: usize) -> Vec<(usize, usize)> {
+    (0..n.div_ceil(ROWS)).map(|k| (k * ROWS, ROWS.min(n - k * ROWS))).collect()
+}
+
+/// Aᵀ·B for A (n × p) and B (n × q): one product per block of rows (in parallel), added in block order.
+fn tn(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
+    let (p, q) = (a.ncols(), b.ncols());
+    let parts: Vec<Mat<f64>> = row_blocks(a.nrows())
+        .into_par_iter()
+        .map(|(r, len)| {
+            let mut h = Mat::<f64>::zeros(p, q);
+            matmul(h.as_mut(), Accum::Replace, a.subrows(r, len).transpose(), b.subrows(r, len), 1.0, Par::Seq);
+            h
+        })
+        .collect();
+    let mut out = Mat::<f64>::zeros(p, q);
+    for h in &parts {
+        for j in 0..q {
+            for i in 0..p {
+                out[(i, j)] += h[(i, j)];
+            }
+        }
+    }
+    out
+}
+
+/// out ← (or +=, by `accum`) α·A·H for A (n × p), H (p × q), out column-major n × q: blocks of rows in parallel.
+fn nn(out: &mut [f64], a: MatRef<'_, f64>, h: MatRef<'_, f64>, accum: Accum, alpha: f64) {
+    let n = a.nrows();
+    let mut rest = MatMut::from_column_major_slice_mut(out, n, h.ncols());
+    let mut views = Vec::new();
+    for (r, len) in row_blocks(n) {
+        let (top, bottom) = rest.split_at_row_mut(len);
+        views.push((r, top));
+        rest = bottom;
+    }
+    views.into_par_iter().for_each(|(r, v)| {
+        let len = v.nrows();
+        matmul(v, accum, a.subrows(r, len), h, alpha, Par::Seq);
+    });
+}
 
 /// An M-orthonormal real basis, column-major n × dim, with the projections of K, C and M onto it.
 struct Subspace<'q, 'a> {
@@ -65,80 +123,84 @@ impl<'q, 'a> Subspace<'q, 'a> {
     }
 
     fn basis(&self) -> MatRef<'_, f64> {
-        MatRef::from_column_major_slice(&self.v, self.n(), self.dim)
-    }
-
-    /// A·x for A one of the problem's matrices (values on the pattern).
-    fn times(&self, a: &[f64], x: &[f64]) -> Vec<f64> {
-        let mut y = vec![0.0; x.len()];
-        self.qep.pattern.mul_add(a, x, &mut y);
-        y
+        MatRef::from_column_major_slice(&self.v[..self.n() * self.dim], self.n(), self.dim)
     }
 
     /// Append the columns of `block` (each of length n), M-orthonormalised against the basis (block classical
     /// Gram–Schmidt, twice) and among themselves (the eigen-decomposition of their Gram matrix, twice: all in
-    /// matrix products); directions that keep less than 1e-10 of their M-norm are dropped. Returns the number
-    /// of columns added.
-    fn add(&mut self, block: Vec<Vec<f64>>) -> usize {
+    /// matrix products); directions that keep less than 1e-10 of their M-norm are dropped. The new columns are
+    /// built in place behind the basis. Returns the number of columns added.
+    fn add(&mut self, block: &[&[f64]]) -> usize {
         let n = self.n();
         let m = self.qep.m;
-        let mut t: Vec<f64> = Vec::with_capacity(n * block.len());
-        for mut c in block {
-            let size = dotr(&c, &self.times(m, &c)).max(0.0).sqrt();
-            if size > 0.0 && size.is_finite() && c.iter().all(|v| v.is_finite()) {
-                c.iter_mut().for_each(|v| *v /= size);
-                t.extend_from_slice(&c);
-            }
-        }
-        let mut b = t.len() / n;
+        let sizes: Vec<f64> = block
+            .par_iter()
+            .map(|c| {
+                let mut mc = vec![0.0; n];
+                self.qep.pattern.mul_add(m, c, &mut mc);
+                dotr(c, &mc).max(0.0).sqrt()
+            })
+            .collect();
+        let usable: Vec<usize> = (0..block.len())
+            .filter(|&j| sizes[j] > 0.0 && sizes[j].is_finite() && block[j].iter().all(|v| v.is_finite()))
+            .collect();
+        let mut b = usable.len();
         if b == 0 {
             return 0;
         }
-        let m_times = |t: &[f64], b: usize| {
-            let mut mt = vec![0.0; n * b];
-            for j in 0..b {
-                self.qep.pattern.mul_add(m, &t[j * n..(j + 1) * n], &mut mt[j * n..(j + 1) * n]);
-            }
-            mt
-        };
+        let old = self.dim;
+        self.v.truncate(n * old);
+        self.v.resize(n * (old + b), 0.0);
+        self.v[n * old..].par_chunks_mut(n).zip(&usable).for_each(|(t, &j)| {
+            let size = sizes[j];
+            t.iter_mut().zip(block[j]).for_each(|(t, c)| *t = c / size);
+        });
         for pass in 0..2 {
-            if self.dim > 0 {
-                let mt = m_times(&t, b);
-                let mut h = Mat::<f64>::zeros(self.dim, b);
-                let mtr = MatRef::from_column_major_slice(&mt, n, b);
-                faer::linalg::matmul::matmul(h.as_mut(), Accum::Replace, self.basis().transpose(), mtr, 1.0, Par::Seq);
-                let tm = MatMut::from_column_major_slice_mut(&mut t, n, b);
-                faer::linalg::matmul::matmul(tm, Accum::Add, self.basis(), h.as_ref(), -1.0, Par::Seq);
+            let (head, t) = self.v.split_at_mut(n * old);
+            let basis = MatRef::from_column_major_slice(head, n, old);
+            if old > 0 {
+                let mt = self.qep.times_cols(m, t);
+                let h = tn(basis, MatRef::from_column_major_slice(&mt, n, b));
+                drop(mt);
+                nn(t, basis, h.as_ref(), Accum::Add, -1.0);
             }
             // G = TᵀMT = UΛUᵀ; T·U·Λ^-1/2 over the kept directions is M-orthonormal
-            let mt = m_times(&t, b);
-            let (tr, mtr) = (MatRef::from_column_major_slice(&t, n, b), MatRef::from_column_major_slice(&mt, n, b));
-            let mut g = Mat::<f64>::zeros(b, b);
-            faer::linalg::matmul::matmul(g.as_mut(), Accum::Replace, tr.transpose(), mtr, 1.0, Par::Seq);
+            let mt = self.qep.times_cols(m, t);
+            let tr = MatRef::from_column_major_slice(t, n, b);
+            let g = tn(tr, MatRef::from_column_major_slice(&mt, n, b));
+            drop(mt);
             let g = Mat::<f64>::from_fn(b, b, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
-            let Ok(evd) = g.self_adjoint_eigen(faer::Side::Lower) else { return 0 };
+            // already M-orthonormal to rounding (the undamped modes, or columns that the projection did not
+            // shorten): kept as they are, without the second pass
+            let identity = (0..b).all(|j| (0..b).all(|i| (g[(i, j)] - f64::from(u8::from(i == j))).abs() <= 1e-14));
+            if pass == 0 && identity {
+                break;
+            }
+            let Ok(evd) = g.self_adjoint_eigen(faer::Side::Lower) else {
+                self.v.truncate(n * old);
+                return 0;
+            };
             // the columns had unit M-norm before the projection: 1e-20 of it is 1e-10 of their length; the
             // second pass only keeps what the first did (its Gram matrix is the identity to rounding)
             let floor = if pass == 0 { 1e-20 } else { 1e-2 };
             let keep: Vec<usize> = (0..b).filter(|&i| evd.S()[i] > floor && evd.S()[i].is_finite()).collect();
             if keep.is_empty() {
+                self.v.truncate(n * old);
                 return 0;
             }
             let w = Mat::<f64>::from_fn(b, keep.len(), |i, j| evd.U()[(i, keep[j])] / evd.S()[keep[j]].sqrt());
             let mut next = vec![0.0; n * keep.len()];
-            let nm = MatMut::from_column_major_slice_mut(&mut next, n, keep.len());
-            faer::linalg::matmul::matmul(nm, Accum::Replace, tr, w.as_ref(), 1.0, Par::Seq);
-            t = next;
+            nn(&mut next, tr, w.as_ref(), Accum::Replace, 1.0);
+            t[..next.len()].copy_from_slice(&next);
             b = keep.len();
+            self.v.truncate(n * (old + b));
         }
-        let added = b.min(MAX_DIM.saturating_sub(self.dim));
+        let added = b.min(MAX_DIM.saturating_sub(old));
+        self.v.truncate(n * (old + added));
         if added == 0 {
             return 0;
         }
-        let old = self.dim;
-        self.v.extend_from_slice(&t[..n * added]);
-        drop(t);
-        self.dim += added;
+        self.dim = old + added;
         // projections of the new columns, a few at a time (the products need n values per column); M's is the
         // identity: the basis is M-orthonormal to rounding (two passes)
         let dim = self.dim;
@@ -146,25 +208,23 @@ impl<'q, 'a> Subspace<'q, 'a> {
             |a: &Mat<f64>| Mat::<f64>::from_fn(dim, dim, |i, j| if i < old && j < old { a[(i, j)] } else { 0.0 });
         let (mut kp, mut cp) = (grow(&self.kp), grow(&self.cp));
         self.mp = Mat::<f64>::identity(dim, dim);
-        let values = [self.qep.k, self.qep.c];
-        const CHUNK: usize = 16;
         let mut start = old;
         while start < dim {
-            let w = CHUNK.min(dim - start);
-            for (a, proj) in values.iter().zip([&mut kp, &mut cp]) {
-                let mut aw = vec![0.0; n * w];
-                for j in 0..w {
-                    let col = &self.v[(start + j) * n..(start + j + 1) * n];
-                    self.qep.pattern.mul_add(a, col, &mut aw[j * n..(j + 1) * n]);
-                }
-                let mut h = Mat::<f64>::zeros(dim, w);
-                let awr = MatRef::from_column_major_slice(&aw, n, w);
-                faer::linalg::matmul::matmul(h.as_mut(), Accum::Replace, self.basis().transpose(), awr, 1.0, Par::Seq);
+            let w = COLUMNS.min(dim - start);
+            // K·w_j for the first w columns, C·w_j for the next w
+            let mut aw = vec![0.0; 2 * n * w];
+            let new = &self.v[start * n..(start + w) * n];
+            aw.par_chunks_mut(n).enumerate().for_each(|(c, y)| {
+                let (a, j) = if c < w { (self.qep.k, c) } else { (self.qep.c, c - w) };
+                self.qep.pattern.mul_add(a, &new[j * n..(j + 1) * n], y);
+            });
+            let h = tn(self.basis(), MatRef::from_column_major_slice(&aw, n, 2 * w));
+            for (proj, off) in [(&mut kp, 0), (&mut cp, w)] {
                 for j in 0..w {
                     for i in 0..dim {
                         // symmetric matrices: one triangle computed, both filled
-                        proj[(i, start + j)] = h[(i, j)];
-                        proj[(start + j, i)] = h[(i, j)];
+                        proj[(i, start + j)] = h[(i, off + j)];
+                        proj[(start + j, i)] = h[(i, off + j)];
                     }
                 }
             }
@@ -174,17 +234,18 @@ impl<'q, 'a> Subspace<'q, 'a> {
         added
     }
 
-    /// x_j = V·y_j for every pair, as one product (V is read once: it is the largest array here).
-    fn lift(&self, chosen: &[Chosen]) -> Vec<Vec<c64>> {
+    /// x_j = V·y_j for every pair, as one product (V is read once: it is the largest array here): column-major
+    /// n × 2s, Re x_j then Im x_j.
+    fn lift(&self, chosen: &[Chosen]) -> Vec<f64> {
         let n = self.n();
         let s = chosen.len();
         let y = Mat::<f64>::from_fn(self.dim, 2 * s, |i, j| {
             let c = chosen[j / 2].1[i];
             if j % 2 == 0 { c.re } else { c.im }
         });
-        let mut x = Mat::<f64>::zeros(n, 2 * s);
-        faer::linalg::matmul::matmul(x.as_mut(), Accum::Replace, self.basis(), y.as_ref(), 1.0, Par::Seq);
-        (0..s).map(|j| (0..n).map(|i| c64::new(x[(i, 2 * j)], x[(i, 2 * j + 1)])).collect()).collect()
+        let mut x = vec![0.0; n * 2 * s];
+        nn(&mut x, self.basis(), y.as_ref(), Accum::Replace, 1.0);
+        x
     }
 }
 
@@ -192,6 +253,14 @@ impl<'q, 'a> Subspace<'q, 'a> {
 type Chosen = (c64, Vec<c64>, bool);
 
 impl Qep<'_> {
+    /// A·x for each column of `x` (column-major, n rows), one column per task.
+    fn times_cols(&self, a: &[f64], x: &[f64]) -> Vec<f64> {
+        let n = self.pattern.n();
+        let mut y = vec![0.0; x.len()];
+        y.par_chunks_mut(n).zip(x.par_chunks(n)).for_each(|(y, x)| self.pattern.mul_add(a, x, y));
+        y
+    }
+
     /// Eigenpairs nearest σ (< 0) from the real trial vectors `start` (the undamped modes), by the projection
     /// described in the module docs, with the same selection as [`Qep::nearest`]: at least `pairs`
     /// complex-conjugate pairs (one of each, Im λ > 0) and every real eigenvalue at least as near σ as the
@@ -201,26 +270,25 @@ impl Qep<'_> {
         &self,
         sigma: f64,
         pairs: usize,
-        start: &[Vec<f64>],
-        precondition: &mut Precondition<'_>,
+        start: &[&[f64]],
+        precondition: &Precondition<'_>,
     ) -> Result<Option<Vec<super::qep::QepPair>>, ComputeError> {
+        let n = self.pattern.n();
         let mut sub = Subspace::new(self);
-        sub.add(start.to_vec());
+        sub.add(start);
         let mut previous: Vec<(c64, f64)> = Vec::new();
         for round in 0..=MAX_ROUNDS {
             let ritz = dense_shift_invert(&sub.kp, &sub.cp, &sub.mp, sigma)?;
             let zero = zero_radius(&sub, sigma);
+            let all = select_all(&ritz);
             let Some(chosen) = choose(ritz, sigma, pairs, zero) else {
                 if round == MAX_ROUNDS || sub.dim >= MAX_DIM {
                     return Ok(None);
                 }
                 // too few pairs in the subspace yet: expand by all of them
-                let block = self.expansions(
-                    &sub,
-                    &select_all(&dense_shift_invert(&sub.kp, &sub.cp, &sub.mp, sigma)?),
-                    precondition,
-                )?;
-                if sub.add(block) == 0 {
+                let block = self.expansions(&sub, &all, precondition)?;
+                let columns: Vec<&[f64]> = block.chunks(n).collect();
+                if sub.add(&columns) == 0 {
                     return Ok(None);
                 }
                 continue;
@@ -248,17 +316,19 @@ impl Qep<'_> {
                 .collect();
             if unsettled.is_empty() {
                 let lifted = sub.lift(&chosen);
+                drop(sub);
                 let out: Vec<super::qep::QepPair> = chosen
-                    .into_iter()
-                    .zip(lifted)
+                    .into_par_iter()
+                    .zip(lifted.par_chunks(2 * n))
                     .map(|((l, _, z), x)| {
+                        let (re, im) = x.split_at(n);
+                        let x: Vec<c64> = re.iter().zip(im).map(|(&a, &b)| c64::new(a, b)).collect();
                         let nx = normc(&x);
                         let x: Vec<c64> = x.into_iter().map(|v| v / nx).collect();
                         let value = if z { c64::new(0.0, 0.0) } else { l };
                         let residual = self.residual(value, &x);
-                        (super::qep::QepPair { value, vector: x, residual }, z)
+                        super::qep::QepPair { value, vector: x, residual }
                     })
-                    .map(|(p, _)| p)
                     .collect();
                 return Ok(Some(out));
             }
@@ -267,7 +337,8 @@ impl Qep<'_> {
             }
             previous = chosen.iter().zip(&moves).map(|(c, &mv)| (c.0, mv)).collect();
             let block = self.expansions(&sub, &unsettled, precondition)?;
-            let added = sub.add(block);
+            let columns: Vec<&[f64]> = block.chunks(n).collect();
+            let added = sub.add(&columns);
             if added == 0 {
                 return Ok(None);
             }
@@ -275,37 +346,50 @@ impl Qep<'_> {
         Ok(None)
     }
 
-    /// P⁻¹Re r and P⁻¹Im r of each pair's residual r = Q(λ)x (real part only for a real λ).
+    /// P⁻¹Re r and P⁻¹Im r of each pair's residual r = Q(λ)x (real part only for a real λ), column-major
+    /// n × (number of columns); one pair per task.
     fn expansions(
         &self,
         sub: &Subspace<'_, '_>,
         chosen: &[Chosen],
-        precondition: &mut Precondition<'_>,
-    ) -> Result<Vec<Vec<f64>>, ComputeError> {
-        let mut block = Vec::with_capacity(2 * chosen.len());
-        for ((l, _, _), x) in chosen.iter().zip(sub.lift(chosen)) {
-            let (xr, xi): (Vec<f64>, Vec<f64>) = x.iter().map(|z| (z.re, z.im)).unzip();
-            let (kr, ki) = (sub.times(self.k, &xr), sub.times(self.k, &xi));
-            let (cr, ci) = (sub.times(self.c, &xr), sub.times(self.c, &xi));
-            let (mr, mi) = (sub.times(self.m, &xr), sub.times(self.m, &xi));
+        precondition: &Precondition<'_>,
+    ) -> Result<Vec<f64>, ComputeError> {
+        let n = self.pattern.n();
+        let mut x = sub.lift(chosen);
+        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        x.par_chunks_mut(2 * n).zip(chosen).try_for_each(|(x, (l, _, _))| {
             let l2 = l * l;
-            let mut rr = Vec::with_capacity(xr.len());
-            let mut ri = Vec::with_capacity(xr.len());
-            for i in 0..xr.len() {
-                let cx = c64::new(cr[i], ci[i]);
-                let mx = c64::new(mr[i], mi[i]);
-                let r = c64::new(kr[i], ki[i]) + l * cx + l2 * mx;
-                rr.push(r.re);
-                ri.push(r.im);
+            let mut r = vec![c64::new(0.0, 0.0); n];
+            let (xr, xi) = x.split_at(n);
+            for j in 0..n {
+                let xj = c64::new(xr[j], xi[j]);
+                for p in col_ptr[j]..col_ptr[j + 1] {
+                    let q = c64::new(self.k[p], 0.0) + l * self.c[p] + l2 * self.m[p];
+                    r[row_idx[p]] += q * xj;
+                }
             }
-            precondition(&mut rr)?;
-            block.push(rr);
+            let (rr, ri) = x.split_at_mut(n);
+            for (i, z) in r.iter().enumerate() {
+                rr[i] = z.re;
+                ri[i] = z.im;
+            }
+            precondition(rr)?;
             if l.im != 0.0 {
-                precondition(&mut ri)?;
-                block.push(ri);
+                precondition(ri)?;
+            }
+            Ok::<(), ComputeError>(())
+        })?;
+        // a real λ keeps its real column only
+        let mut kept = 0;
+        for (j, (l, _, _)) in chosen.iter().enumerate() {
+            for part in 0..if l.im != 0.0 { 2 } else { 1 } {
+                let from = (2 * j + part) * n;
+                x.copy_within(from..from + n, kept * n);
+                kept += 1;
             }
         }
-        Ok(block)
+        x.truncate(kept * n);
+        Ok(x)
     }
 }
 

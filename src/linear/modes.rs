@@ -261,6 +261,41 @@ pub(crate) fn continue_pair(
     Ok((p.residual <= opts.residual_tolerance).then_some(p))
 }
 
+/// The preconditioner's factorisation shared by the threads: a Cholesky factor is read-only in its solves; the
+/// LU fallback (K + τM not positive definite) keeps a workspace and solves one right-hand side at a time.
+enum Shared {
+    Cholesky(faer::sparse::linalg::solvers::Llt<usize, f64>, usize),
+    Lu(std::sync::Mutex<Box<crate::la::SparseLuReal>>),
+}
+
+impl Shared {
+    fn new(solver: sym_eigen::ShiftedSolver) -> Self {
+        match solver {
+            sym_eigen::ShiftedSolver::Cholesky(llt, n) => Shared::Cholesky(llt, n),
+            sym_eigen::ShiftedSolver::Lu(lu) => Shared::Lu(std::sync::Mutex::new(lu)),
+        }
+    }
+
+    /// b ← P⁻¹b.
+    fn solve_in_place(&self, b: &mut [f64]) -> Result<(), ComputeError> {
+        match self {
+            Shared::Cholesky(llt, n) => {
+                use faer::prelude::Solve;
+                llt.solve_in_place(faer::MatMut::from_column_major_slice_mut(b, *n, 1));
+                if b.iter().all(|v| v.is_finite()) {
+                    Ok(())
+                } else {
+                    Err(ComputeError::Singular {
+                        context: "damped modes: sparse Cholesky solve of K + τM".into(),
+                        detail: "the solution is not finite".into(),
+                    })
+                }
+            }
+            Shared::Lu(lu) => lu.lock().unwrap_or_else(std::sync::PoisonError::into_inner).solve_in_place(b),
+        }
+    }
+}
+
 /// Shift for the damped problem: below the first flexible mode, in the left half-plane.
 ///
 /// When `undamped` holds only rigid-body modes (`--count 1`) the first flexible mode is computed here: a fixed
@@ -302,22 +337,22 @@ fn damped_from_basis(
 ) -> Result<(Vec<DampedMode>, Vec<f64>), ComputeError> {
     let sigma = damped_shift(asm, undamped, opts)?;
     let pattern: &Pattern = &asm.pattern;
-    let start: Vec<Vec<f64>> = undamped.iter().map(|u| u.vector.clone()).chain(extra.iter().cloned()).collect();
+    let start: Vec<&[f64]> = undamped.iter().map(|u| &u.vector[..]).chain(extra.iter().map(|v| &v[..])).collect();
     // one symmetric positive definite factorisation K + τM, τ = σ², preconditions every expansion of every
     // pair at every frequency (the stiffness at the first flexible mode suffices for a preconditioner)
     let projected = asm.n() > crate::la::qep::DENSE_LIMIT && undamped.iter().any(|u| !u.rigid);
-    let mut precondition = if projected {
+    let precondition = if projected {
         let first = undamped.iter().find(|m| !m.rigid).map_or(0.0, |m| m.omega);
         let (k, _) = asm.stiffness_damping(opts.speed, first);
-        Some(sym_eigen::ShiftedSolver::new(pattern, &k, asm.mass(), sigma * sigma)?.1)
+        Some(Shared::new(sym_eigen::ShiftedSolver::new(pattern, &k, asm.mass(), sigma * sigma)?.1))
     } else {
         None
     };
-    let mut solve = |omega: f64, want: usize| {
+    let solve = |omega: f64, want: usize| {
         let (k, c) = asm.stiffness_damping(opts.speed, omega);
         let qep = Qep { pattern, k: &k, c: &c, m: asm.mass() };
-        match precondition.as_mut() {
-            Some(p) => qep.nearest_from(sigma, want, &start, &mut |z| p.solve_in_place(z)),
+        match &precondition {
+            Some(p) => qep.nearest_from(sigma, want, &start, &|z| p.solve_in_place(z)),
             None => qep.nearest(sigma, want),
         }
     };
@@ -344,13 +379,18 @@ fn damped_from_basis(
         }
         Ok(())
     };
-    let mut lu = crate::la::SparseLuComplex::new(pattern)?;
+    // the complex LU (its symbolic analysis is O(n)) only when the couplings depend on frequency
+    let mut lu = None;
     for (j, pair) in base_complex.into_iter().take(pairs).enumerate() {
         let (mut pair, mut iterations) = (pair, 0usize);
         if asm.is_frequency_dependent() {
             // Fast path: re-evaluate the couplings at ω = Im λ and polish the same pair (nonlinear inverse
             // iteration), then verify against a full solve at the final ω.
-            let fast = self_consistent_polish(asm, opts, &mut lu, pair.clone())?;
+            let lu = match &mut lu {
+                Some(lu) => lu,
+                None => lu.insert(crate::la::SparseLuComplex::new(pattern)?),
+            };
+            let fast = self_consistent_polish(asm, opts, lu, pair.clone())?;
             let verified = match &fast {
                 Some((p, _)) => {
                     let (cx, _) = split(solve(p.value.im, j + 1)?);
