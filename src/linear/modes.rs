@@ -193,7 +193,7 @@ fn undamped_with_extra(
                 }
             }
         }
-        if pair.residual > opts.residual_tolerance {
+        if pair.residual.is_nan() || pair.residual > opts.residual_tolerance {
             return Err(ComputeError::EigenResidual {
                 context: "undamped modes".into(),
                 index: j + 1,
@@ -381,7 +381,7 @@ fn damped_from_basis(
     let (base_complex, base_real) = split(solve(first_flexible, pairs)?);
     let mut out = Vec::new();
     let check = |p: &crate::la::qep::QepPair, index: usize| -> Result<(), ComputeError> {
-        if p.residual > opts.residual_tolerance {
+        if p.residual.is_nan() || p.residual > opts.residual_tolerance {
             return Err(ComputeError::EigenResidual {
                 context: "damped modes".into(),
                 index,

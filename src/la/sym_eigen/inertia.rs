@@ -63,7 +63,7 @@ pub(super) fn missing(
     }
     let Some((below, growth, row)) = ldlt.negative_pivots() else { return Ok(None) };
     let radius = 8.0 * (row + 2) as f64 * f64::EPSILON * growth;
-    if !(10.0 * radius <= margin) {
+    if radius.is_nan() || 10.0 * radius > margin {
         return Ok(None);
     }
     let found = values.iter().filter(|&&v| v < cut).count();
