@@ -125,6 +125,19 @@ fn damped_chain_of_2000_inertias_non_proportional_equals_the_dense_qep_to_1e9() 
     assert!(rel <= 5e-9, "decay rate {} against the dense {} (relative {rel:e})", r.real_eigenvalues[1], real[1]);
 }
 
+/// The damped chain of [`chain`] (J = 10 kg·m², k = 1e6 N·m/rad, the same dampers) built in process, for sizes
+/// whose TOML text would dominate the test.
+fn damped_chain_model(n: usize) -> Model {
+    let mut b = Model::builder(format!("chain {n}"));
+    for i in 0..n {
+        b = b.damped_node(format!("n{i}"), 10.0, 0.5 + 0.1 * (i % 3) as f64);
+    }
+    for i in 0..n - 1 {
+        b = b.damped_shaft(format!("s{i}"), format!("n{i}"), format!("n{}", i + 1), 1.0e6, 20.0 + 3.0 * (i % 5) as f64);
+    }
+    b.build().unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// The 1 000 000-inertia chain (issue 12 target: under 60 s and 4 GB for 30 + 30 modes): built in process, so the
 /// figure is the solver's alone (the CLI reads such a 135 MiB TOML too, in pieces, in about 10 s). Ignored: a minute;
 /// run with `cargo test --release --test modes_scale -- --ignored --nocapture`.
@@ -132,15 +145,9 @@ fn damped_chain_of_2000_inertias_non_proportional_equals_the_dense_qep_to_1e9() 
 #[ignore]
 fn chain_of_1000000_inertias_30_undamped_and_30_damped_modes_with_residuals_and_closed_form() {
     let n = 1_000_000;
-    let mut b = Model::builder("chain 1e6");
-    for i in 0..n {
-        b = b.damped_node(format!("n{i}"), 10.0, 0.5 + 0.1 * (i % 3) as f64);
-    }
-    for i in 0..n - 1 {
-        b = b.damped_shaft(format!("s{i}"), format!("n{i}"), format!("n{}", i + 1), 1.0e6, 20.0 + 3.0 * (i % 5) as f64);
-    }
+    let model = damped_chain_model(n);
     let started = std::time::Instant::now();
-    let asm = Assembly::new(&b.build().unwrap_or_else(|e| panic!("{e}")));
+    let asm = Assembly::new(&model);
     let assembled = started.elapsed();
     let r = modes(&asm, &ModeOptions { count: Some(30), ..ModeOptions::default() }).unwrap_or_else(|e| panic!("{e}"));
     println!("1e6 chain: assembly {assembled:?}, modes {:?}", started.elapsed() - assembled);
@@ -217,18 +224,9 @@ fn undamped_modes_of_the_10000_inertia_chain_are_bit_identical_on_one_and_two_th
 /// column per task, so one and two threads give the same bits. 20 000 inertias: more than one block of rows.
 #[test]
 fn damped_modes_of_a_20000_inertia_chain_are_bit_identical_on_one_and_two_threads() {
-    let n = 20_000;
-    let mut b = Model::builder("chain 2e4");
-    for i in 0..n {
-        b = b.damped_node(format!("n{i}"), 10.0, 0.5 + 0.1 * (i % 3) as f64);
-    }
-    for i in 0..n - 1 {
-        b = b.damped_shaft(format!("s{i}"), format!("n{i}"), format!("n{}", i + 1), 1.0e6, 20.0 + 3.0 * (i % 5) as f64);
-    }
-    let asm = Assembly::new(&b.build().unwrap_or_else(|e| panic!("{e}")));
+    let asm = Assembly::new(&damped_chain_model(20_000));
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap_or_else(|e| panic!("{e}"));
-        pool.install(|| modes(&asm, &ModeOptions { count: Some(12), ..ModeOptions::default() }))
+        on_threads(threads, || modes(&asm, &ModeOptions { count: Some(12), ..ModeOptions::default() }))
             .unwrap_or_else(|e| panic!("{e}"))
     };
     let (one, two) = (run(1), run(2));

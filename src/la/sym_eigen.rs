@@ -124,28 +124,18 @@ pub fn lowest_with_extra(
     // when Ritz vectors beyond `count` are wanted anyway, the first of them converged too: the highest
     // returned pair then has a computed upper neighbour, so that `Accuracy` can bound it like the others
     let neighbour = usize::from(n > DENSE_LIMIT && extra > 0 && elements.is_some());
-    let scaled = if n <= DENSE_LIMIT {
-        dense_lowest(&shifted, sigma, count + extra)?
+    let (scaled, operator) = if n <= DENSE_LIMIT {
+        (dense_lowest(&shifted, sigma, count + extra)?, None)
     } else {
-        lanczos_lowest(&shifted, sigma, count + neighbour, extra - neighbour, None)?
-            .into_iter()
-            .map(|p| p.vector)
-            .collect()
+        let (pairs, operator) = lanczos_lowest(&shifted, sigma, count + neighbour, extra - neighbour, None)?;
+        (pairs.into_iter().map(|p| p.vector).collect(), Some(operator))
     };
-    // the Lanczos operator's own shift and Cholesky, and whether its solves were corrected (the same decision
-    // as inside `lanczos_lowest`: same σ, same factorisation, same test vectors): what tells which pairs are
-    // already the elements' (`Accuracy`)
-    let accuracy = match (n > DENSE_LIMIT, elements) {
-        (true, Some(_)) => match ShiftedSolver::new(pattern, &ks, &ms, sigma)? {
-            (s, ShiftedSolver::Cholesky(mut llt, nn)) => {
-                let mut solver = ShiftedSolver::Cholesky(llt, nn);
-                let corrected = shifted.misrepresents(s, &mut |x| solver.solve_in_place(x))?;
-                let ShiftedSolver::Cholesky(l, _) = solver else { unreachable!("built as a Cholesky") };
-                llt = l;
-                Some(Accuracy { shifted: &shifted, d: &d, s, llt, corrected })
-            }
-            _ => None,
-        },
+    // the Lanczos operator's own shift and Cholesky, and whether its solves were corrected: what tells which pairs
+    // are already the elements' (`Accuracy`)
+    let accuracy = match (operator, elements) {
+        (Some(Operator { sigma: s, solver: ShiftedSolver::Cholesky(llt, _), corrected }), Some(_)) => {
+            Some(Accuracy { shifted: &shifted, d: &d, s, llt, corrected })
+        }
         _ => None,
     };
     let mut vectors: Vec<Vec<f64>> =
@@ -625,7 +615,7 @@ fn spectral_shift(pattern: &Pattern, k: &[f64], m: &[f64], count: usize, rigid: 
     // the assembled values suffice for the scale of the spectrum
     let plain = Shifted { pattern, k, m, elements: None };
     for _ in 0..4 {
-        let probe = lanczos_lowest(&plain, sigma, count.max(4).min(pattern.n()), 0, Some(20))?;
+        let (probe, _) = lanczos_lowest(&plain, sigma, count.max(4).min(pattern.n()), 0, Some(20))?;
         let mut values: Vec<f64> = probe.iter().map(|p| p.value).collect();
         values.sort_by(f64::total_cmp);
         // rigid-body Ritz values are 0 to about ε·σ, and the known rigid-body modes are the smallest
@@ -1018,8 +1008,8 @@ const CG_STEPS: usize = 200;
 /// The wanted pairs are checked for completeness by Sylvester's law of inertia ([`inertia::missing`]): a
 /// single Krylov sequence holds one direction of each eigenspace, so copies of a repeated eigenvalue (a hub
 /// with many equal branches) come only from rounding, late or never, and the Ritz values can converge with
-/// copies missing while every residual is tiny. When the LDLᵀ of K − cM (c just below the highest wanted
-/// value) counts more eigenvalues below c than were found, the found pairs are locked and Lanczos is run again
+/// copies missing while every residual is tiny. When the LDLᵀ of K − cM (c halfway below the highest wanted
+/// value, [`inertia::missing`]) counts more eigenvalues below c than were found, the found pairs are locked and Lanczos is run again
 /// from a fresh start M-orthogonal to them; the union's lowest `count` are checked again, at most
 /// [`MAX_RESTARTS`] times, after which the solve fails rather than return an incomplete set.
 fn lanczos_lowest(
@@ -1028,25 +1018,24 @@ fn lanczos_lowest(
     count: usize,
     extra: usize,
     probe: Option<usize>,
-) -> Result<Vec<SymPair>, ComputeError> {
+) -> Result<(Vec<SymPair>, Operator), ComputeError> {
     let (pattern, m) = (sh.pattern, sh.m);
     let n = pattern.n();
     let (sigma, mut lu) = ShiftedSolver::new(pattern, sh.k, m, sigma)?;
-    let correct = sh.misrepresents(sigma, &mut |x| lu.solve_in_place(x))?;
-    let mut found = lanczos_run(sh, sigma, &mut lu, correct, count, extra, probe, &[])?;
-    if probe.is_some() || correct {
+    let corrected = sh.misrepresents(sigma, &mut |x| lu.solve_in_place(x))?;
+    let mut found = lanczos_run(sh, sigma, &mut lu, corrected, count, extra, probe, &[])?;
+    let done = |found: Vec<SymPair>, solver: ShiftedSolver| Ok((found, Operator { sigma, solver, corrected }));
+    if probe.is_some() || corrected {
         // a probe wants the scale only; with corrected solves the operator is the elements' K, whose inertia the
         // assembled LDLᵀ does not count (the softest eigenvalues of the two can differ by a factor of two)
-        return Ok(found);
+        return done(found, lu);
     }
     let mut restarts = 0;
     loop {
         let wanted = count.min(found.len());
         let values: Vec<f64> = found[..wanted].iter().map(|p| p.value).collect();
-        let Some(check) = inertia::missing(pattern, sh.k, m, &values, sigma)? else { return Ok(found) };
-        if check.missing == 0 {
-            return Ok(found);
-        }
+        let check = inertia::missing(pattern, sh.k, m, &values, sigma)?;
+        let Some(check) = check.filter(|c| c.missing > 0) else { return done(found, lu) };
         if restarts == MAX_RESTARTS || wanted + count > n {
             return Err(ComputeError::failed(
                 "undamped modes: Lanczos",
@@ -1061,9 +1050,17 @@ fn lanczos_lowest(
         }
         restarts += 1;
         let locked: Vec<SymPair> = found.drain(..wanted).collect();
-        let more = lanczos_run(sh, sigma, &mut lu, correct, count, extra, None, &locked)?;
+        let more = lanczos_run(sh, sigma, &mut lu, corrected, count, extra, None, &locked)?;
         found = inertia::merge(locked, more, count, extra);
     }
+}
+
+/// The shift-inverted operator a [`lanczos_lowest`] ran on: its shift [rad²/s²], its factorisation of K + σM and
+/// whether its solves were corrected to the elements' K ([`Shifted::misrepresents`]).
+struct Operator {
+    sigma: f64,
+    solver: ShiftedSolver,
+    corrected: bool,
 }
 
 /// Most Lanczos restarts of [`lanczos_lowest`] for missing copies of repeated eigenvalues [-]: each restart finds
