@@ -42,14 +42,15 @@ fn main() -> ExitCode {
 /// trims the heap top beyond 128 KiB: the eigensolvers of a 100 000-DOF model allocate and free vectors of
 /// about 1 MB thousands of times, each new one paid for by a page fault per 4 KiB. Measured on `modes
 /// --count 30` of a 100 000-inertia chain (2-core machine, loaded): 9.6–10.1 s → 7.4–8.0 s, peak memory
-/// 525 → 554 MB. The peak stays what the computation holds at once; only memory already freed is reused
-/// instead of returned.
+/// 525 → 554 MB. Free memory above 128 MiB at the top of a heap is still returned: each rayon thread's arena
+/// keeps what it freed otherwise, and at 10⁶ DOFs (vectors of 8 MB) that was 0.4 GB of the peak (3.99 → 3.55
+/// GB for `modes --count 30` of the 10⁶ chain, the time unchanged).
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn keep_freed_memory() {
     // SAFETY: mallopt only sets allocator parameters; it is called before any other thread exists.
     unsafe {
         libc::mallopt(libc::M_MMAP_THRESHOLD, 256 << 20);
-        libc::mallopt(libc::M_TRIM_THRESHOLD, 1 << 30);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 128 << 20);
     }
 }
 

@@ -138,14 +138,31 @@ fn damped_chain_model(n: usize) -> Model {
     b.build().unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The 1 000 000-inertia chain (issue 12 target: under 60 s and 4 GB for 30 + 30 modes): built in process, so the
-/// figure is the solver's alone (the CLI reads such a 135 MiB TOML too, in pieces, in about 10 s). Ignored: a minute;
-/// run with `cargo test --release --test modes_scale -- --ignored --nocapture`.
+/// The chain of the scale comparison (`peers/scale/gen_chain.py`, the issue's "light damping"): J = 10 kg·m²,
+/// k = 1e6 N·m/rad, relative dampers c = 10 N·m·s/rad on every shaft and nothing to ground, built in process.
+fn light_chain_model(n: usize) -> Model {
+    let mut b = Model::builder(format!("chain {n}"));
+    for i in 0..n {
+        b = b.damped_node(format!("n{i}"), 10.0, 0.0);
+    }
+    for i in 0..n - 1 {
+        b = b.damped_shaft(format!("s{i}"), format!("n{i}"), format!("n{}", i + 1), 1.0e6, 10.0);
+    }
+    b.build().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The 1 000 000-inertia chain of the scale comparison (issue 12 target: under 60 s and 4 GB for 30 + 30 modes),
+/// built in process, so the figure is the solver's alone (the CLI reads its 141 MB TOML too, in pieces, in about
+/// 8 s). C = (c/k)·K, so each damped pair is its undamped mode's: λ² + (c/k)ω²λ + ω² = 0. Ignored: a minute; run
+/// with `cargo test --release --test modes_scale -- --ignored --nocapture`.
+///
+/// Measured on 2026-12-25: the damped values within 7.4e-10 of the closed form, modes in 43 s.
 #[test]
 #[ignore]
 fn chain_of_1000000_inertias_30_undamped_and_30_damped_modes_with_residuals_and_closed_form() {
     let n = 1_000_000;
-    let model = damped_chain_model(n);
+    let (j, k, c) = (10.0, 1.0e6, 10.0);
+    let model = light_chain_model(n);
     let started = std::time::Instant::now();
     let asm = Assembly::new(&model);
     let assembled = started.elapsed();
@@ -154,10 +171,20 @@ fn chain_of_1000000_inertias_30_undamped_and_30_damped_modes_with_residuals_and_
     assert_eq!((r.undamped.len(), r.damped.len()), (30, 30));
     for (mode, m) in r.undamped.iter().enumerate().skip(1) {
         assert!(m.residual <= 1e-10);
-        let exact = closed_form(n, 10.0, 1.0e6, mode);
+        let exact = closed_form(n, j, k, mode);
         assert!((m.omega - exact).abs() <= 1e-9 * exact, "mode {mode}: {} vs {exact}", m.omega);
     }
-    assert!(r.damped.iter().all(|m| m.residual <= 1e-10));
+    let mut worst: f64 = 0.0;
+    for (i, d) in r.damped.iter().enumerate() {
+        assert!(d.residual <= 1e-10, "damped {}: residual {:e}", i + 1, d.residual);
+        let w = closed_form(n, j, k, i + 1);
+        let a = c / k * w * w;
+        let exact = c64::new(-0.5 * a, (w * w - 0.25 * a * a).sqrt());
+        let rel = (d.eigenvalue - exact).norm() / exact.norm();
+        worst = worst.max(rel);
+        assert!(rel <= 1e-9, "damped {}: {} against {exact} (relative {rel:e})", i + 1, d.eigenvalue);
+    }
+    println!("1e6 chain: damped eigenvalues within {worst:e} of the closed form");
 }
 
 #[test]

@@ -81,7 +81,16 @@ fn load(path: &Option<PathBuf>) -> Result<Model, Error> {
     for (_, h) in &model.physical_couplings() {
         super::output::protect(Path::new(&h.source));
     }
+    super::memory::return_freed_memory();
     Ok(model)
+}
+
+/// The assembly of a loaded model, sharing it; the assembly's temporaries (element maps, the pattern's entry
+/// list) returned to the system afterwards ([`super::memory::return_freed_memory`]).
+pub(super) fn assemble(model: &std::sync::Arc<Model>) -> Assembly {
+    let asm = Assembly::shared(model.clone());
+    super::memory::return_freed_memory();
+    asm
 }
 
 /// A number option: finite, at least `min`, and within the model files' magnitude bound
@@ -194,8 +203,8 @@ fn modes(
     shapes: rl::Shapes,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
-    let model = load(&path)?;
-    let asm = Assembly::new(&model);
+    let model = std::sync::Arc::new(load(&path)?);
+    let asm = assemble(&model);
     let opts = ModeOptions { speed: speed(&model, speed_rpm)?, count: count_arg(count)?, ..ModeOptions::default() };
     let m = linear::modes(&asm, &opts)?;
     let (u, d) = rl::modes_tables(&asm, &m);
@@ -284,8 +293,8 @@ fn campbell(
     count: Option<usize>,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
-    let model = load(&path)?;
-    let asm = Assembly::new(&model);
+    let model = std::sync::Arc::new(load(&path)?);
+    let asm = assemble(&model);
     let c = campbell_data(&model, &asm, from_rpm, to_rpm, steps, orders, count)?;
     let (t, x) = rl::campbell_tables(&c);
     let mut text = header(&model);
@@ -298,8 +307,8 @@ fn campbell(
 }
 
 fn margin(path: Option<PathBuf>, out: &OutputArgs) -> Result<Outcome, Error> {
-    let model = load(&path)?;
-    let asm = Assembly::new(&model);
+    let model = std::sync::Arc::new(load(&path)?);
+    let asm = assemble(&model);
     let m = linear::margin_check(&asm, 0.2)?;
     let text = header(&model) + &rl::margin_text(&m);
     let mut t = Table::new("", &["mode", "order", "speed [rpm]", "frequency [Hz]"]);
@@ -346,8 +355,8 @@ fn response(
     speed_rpm: Option<f64>,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
-    let model = load(&path)?;
-    let asm = Assembly::new(&model);
+    let model = std::sync::Arc::new(load(&path)?);
+    let asm = assemble(&model);
     let node = model.node_index(input).ok_or_else(|| {
         let known: Vec<&str> = model.nodes.iter().map(|n| n.name.as_str()).collect();
         InputError::argument("--input", format!("`{input}` is not a node (nodes: {})", known.join(", ")))

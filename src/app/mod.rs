@@ -6,6 +6,7 @@
 
 mod commands;
 pub mod limits;
+mod memory;
 mod output;
 
 use crate::coupling::hydraulic::rig::calibrate::Parameter;

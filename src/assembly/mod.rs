@@ -112,8 +112,8 @@ fn stamp_entries(pattern: &Pattern, map: &[crate::element::Combination]) -> Vec<
 /// The assembled linear system of a model.
 #[derive(Debug, Clone)]
 pub struct Assembly {
-    /// The model it came from.
-    pub model: Model,
+    /// The model it came from (shared, not copied: at 10⁶ DOFs a model is 330 MB).
+    pub model: Arc<Model>,
     /// DOF descriptions.
     pub dofs: Vec<Dof>,
     /// θ_node = scale·q[dof], per node.
@@ -146,8 +146,13 @@ pub struct Descriptor {
 }
 
 impl Assembly {
-    /// Assemble a model.
+    /// Assemble a model (a copy of it is kept).
     pub fn new(model: &Model) -> Assembly {
+        Assembly::shared(Arc::new(model.clone()))
+    }
+
+    /// Assemble a model that the caller shares with the assembly (no copy).
+    pub fn shared(model: Arc<Model>) -> Assembly {
         let n_nodes = model.nodes.len();
         // gear groups: union-find, root = smallest node index
         let mut parent: Vec<usize> = (0..n_nodes).collect();

@@ -412,12 +412,12 @@ fn damper_failure(
     excitation: &(impl Fn(f64) -> Vec<HarmonicLoad> + Sync),
     sections: &[(usize, m68::ShaftSection, m68::Limits)],
 ) -> Result<(Vec<String>, Vec<tva::ShaftStress>), Error> {
-    let model = &asm.model;
+    let model: &crate::model::Model = &asm.model;
     let dampers: Vec<usize> = (0..model.elements.len()).filter(|&i| model.elements[i].damper).collect();
     if dampers.is_empty() {
         return Ok((Vec::new(), Vec::new()));
     }
-    let mut failed = model.clone();
+    let mut failed: crate::model::Model = model.clone();
     for &i in &dampers {
         // only linear couplings take the key
         if let ElementKind::LinearCoupling { damping, .. } = &mut failed.elements[i].kind {

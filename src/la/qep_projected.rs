@@ -103,6 +103,25 @@ fn nn(out: &mut [f64], a: MatRef<'_, f64>, h: MatRef<'_, f64>, accum: Accum, alp
     });
 }
 
+/// T ← T·W in place for T (n × b, column-major) and W (b × c), c ≤ b: the first c columns of `t` hold the
+/// product afterwards. One block of [`ROWS`] rows at a time (in parallel), each through a copy of its rows, so
+/// the work space is ROWS·b per task instead of a second n × c array.
+fn right_multiply_in_place(t: &mut [f64], n: usize, b: usize, w: MatRef<'_, f64>) {
+    let c = w.ncols();
+    debug_assert!(c <= b && w.nrows() == b);
+    let mut rest = MatMut::from_column_major_slice_mut(&mut t[..n * b], n, b);
+    let mut views = Vec::new();
+    for (_, len) in row_blocks(n) {
+        let (top, bottom) = rest.split_at_row_mut(len);
+        views.push(top);
+        rest = bottom;
+    }
+    views.into_par_iter().for_each(|mut v| {
+        let rows = v.as_ref().to_owned();
+        matmul(v.as_mut().subcols_mut(0, c), Accum::Replace, rows.as_ref(), w, 1.0, Par::Seq);
+    });
+}
+
 /// An M-orthonormal real basis, column-major n × dim, with the projections of K, C and M onto it.
 struct Subspace<'q, 'a> {
     qep: &'q Qep<'a>,
@@ -126,49 +145,76 @@ impl<'q, 'a> Subspace<'q, 'a> {
         MatRef::from_column_major_slice(&self.v[..self.n() * self.dim], self.n(), self.dim)
     }
 
-    /// Append the columns of `block` (each of length n), M-orthonormalised against the basis (block classical
-    /// Gram–Schmidt, twice) and among themselves (the eigen-decomposition of their Gram matrix, twice: all in
-    /// matrix products); directions that keep less than 1e-10 of their M-norm are dropped. The new columns are
-    /// built in place behind the basis. Returns the number of columns added.
+    /// Append the columns of `block` (each of length n): copied behind the basis, then [`Subspace::take_tail`].
     fn add(&mut self, block: &[&[f64]]) -> usize {
         let n = self.n();
+        self.v.truncate(n * self.dim);
+        self.v.reserve(n * block.len());
+        for c in block {
+            self.v.extend_from_slice(c);
+        }
+        self.take_tail()
+    }
+
+    /// The columns stored behind the basis (`v[n·dim..]`), M-orthonormalised in place against the basis (block
+    /// classical Gram–Schmidt, twice) and among themselves (the eigen-decomposition of their Gram matrix,
+    /// twice: all in matrix products), become part of it; directions that keep less than 1e-10 of their M-norm
+    /// are dropped. The M-products of the new columns are formed [`COLUMNS`] at a time and the change of basis
+    /// within them one block of [`ROWS`] rows at a time, so the work space beyond the basis is O(n·COLUMNS), not
+    /// another copy of the new columns. Returns the number of columns added.
+    fn take_tail(&mut self) -> usize {
+        let n = self.n();
+        let old = self.dim;
         let m = self.qep.m;
-        let sizes: Vec<f64> = block
-            .par_iter()
+        let b0 = self.v.len() / n - old;
+        // unit M-norm; unusable columns (zero, not finite) dropped, the others moved up
+        let sizes: Vec<f64> = self.v[n * old..]
+            .par_chunks(n)
             .map(|c| {
+                if !c.iter().all(|v| v.is_finite()) {
+                    return 0.0;
+                }
                 let mut mc = vec![0.0; n];
                 self.qep.pattern.mul_add(m, c, &mut mc);
-                dotr(c, &mc).max(0.0).sqrt()
+                let size = dotr(c, &mc).max(0.0).sqrt();
+                if size.is_finite() { size } else { 0.0 }
             })
             .collect();
-        let usable: Vec<usize> = (0..block.len())
-            .filter(|&j| sizes[j] > 0.0 && sizes[j].is_finite() && block[j].iter().all(|v| v.is_finite()))
-            .collect();
-        let mut b = usable.len();
+        let mut b = 0;
+        for (j, &size) in sizes.iter().enumerate().take(b0) {
+            if size > 0.0 {
+                let (from, to) = (n * (old + j), n * (old + b));
+                self.v.copy_within(from..from + n, to);
+                b += 1;
+            }
+        }
+        self.v.truncate(n * (old + b));
+        let usable: Vec<f64> = sizes.into_iter().filter(|&s| s > 0.0).collect();
+        self.v[n * old..].par_chunks_mut(n).zip(&usable).for_each(|(t, &size)| t.iter_mut().for_each(|t| *t /= size));
         if b == 0 {
             return 0;
         }
-        let old = self.dim;
-        self.v.truncate(n * old);
-        self.v.resize(n * (old + b), 0.0);
-        self.v[n * old..].par_chunks_mut(n).zip(&usable).for_each(|(t, &j)| {
-            let size = sizes[j];
-            t.iter_mut().zip(block[j]).for_each(|(t, c)| *t = c / size);
-        });
         for pass in 0..2 {
             let (head, t) = self.v.split_at_mut(n * old);
             let basis = MatRef::from_column_major_slice(head, n, old);
             if old > 0 {
-                let mt = self.qep.times_cols(m, t);
-                let h = tn(basis, MatRef::from_column_major_slice(&mt, n, b));
-                drop(mt);
-                nn(t, basis, h.as_ref(), Accum::Add, -1.0);
+                // t_j ← t_j − V·Vᵀ(M t_j), a few columns at a time
+                for chunk in t.chunks_mut(n * COLUMNS) {
+                    let w = chunk.len() / n;
+                    let mt = self.qep.times_cols(m, chunk);
+                    let h = tn(basis, MatRef::from_column_major_slice(&mt, n, w));
+                    drop(mt);
+                    nn(chunk, basis, h.as_ref(), Accum::Add, -1.0);
+                }
             }
             // G = TᵀMT = UΛUᵀ; T·U·Λ^-1/2 over the kept directions is M-orthonormal
-            let mt = self.qep.times_cols(m, t);
-            let tr = MatRef::from_column_major_slice(t, n, b);
-            let g = tn(tr, MatRef::from_column_major_slice(&mt, n, b));
-            drop(mt);
+            let mut g = Mat::<f64>::zeros(b, b);
+            for (c, chunk) in t.chunks(n * COLUMNS).enumerate() {
+                let w = chunk.len() / n;
+                let mt = self.qep.times_cols(m, chunk);
+                let part = tn(MatRef::from_column_major_slice(t, n, b), MatRef::from_column_major_slice(&mt, n, w));
+                g.as_mut().subcols_mut(c * COLUMNS, w).copy_from(part.as_ref());
+            }
             let g = Mat::<f64>::from_fn(b, b, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
             // already M-orthonormal to rounding (the undamped modes, or columns that the projection did not
             // shorten): kept as they are, without the second pass
@@ -189,9 +235,7 @@ impl<'q, 'a> Subspace<'q, 'a> {
                 return 0;
             }
             let w = Mat::<f64>::from_fn(b, keep.len(), |i, j| evd.U()[(i, keep[j])] / evd.S()[keep[j]].sqrt());
-            let mut next = vec![0.0; n * keep.len()];
-            nn(&mut next, tr, w.as_ref(), Accum::Replace, 1.0);
-            t[..next.len()].copy_from_slice(&next);
+            right_multiply_in_place(t, n, b, w.as_ref());
             b = keep.len();
             self.v.truncate(n * (old + b));
         }
@@ -237,16 +281,53 @@ impl<'q, 'a> Subspace<'q, 'a> {
     /// x_j = V·y_j for every pair, as one product (V is read once: it is the largest array here): column-major
     /// n × 2s, Re x_j then Im x_j.
     fn lift(&self, chosen: &[Chosen]) -> Vec<f64> {
+        let mut x = vec![0.0; self.n() * 2 * chosen.len()];
+        lift_into(self.basis(), chosen, &mut x);
+        x
+    }
+}
+
+impl Subspace<'_, '_> {
+    /// The pairs' vectors x_j = V·y_j as complex vectors, the basis consumed: V·Y is formed in V's own storage
+    /// ([`right_multiply_in_place`], when there are no more of Re x_j, Im x_j than columns of V) and each vector
+    /// taken from its end, the storage shortened behind it, so that the basis and the vectors are not held at
+    /// once (at 10⁶ DOFs and 30 pairs: 480 MB less at the peak).
+    fn into_lifted(mut self, chosen: &[Chosen]) -> Vec<Vec<c64>> {
         let n = self.n();
         let s = chosen.len();
+        let pair = |x: &[f64]| -> Vec<c64> {
+            let (re, im) = x.split_at(n);
+            re.iter().zip(im).map(|(&a, &b)| c64::new(a, b)).collect()
+        };
+        if 2 * s > self.dim {
+            let lifted = self.lift(chosen);
+            drop(self);
+            return lifted.chunks(2 * n).map(pair).collect();
+        }
         let y = Mat::<f64>::from_fn(self.dim, 2 * s, |i, j| {
             let c = chosen[j / 2].1[i];
             if j % 2 == 0 { c.re } else { c.im }
         });
-        let mut x = vec![0.0; n * 2 * s];
-        nn(&mut x, self.basis(), y.as_ref(), Accum::Replace, 1.0);
-        x
+        right_multiply_in_place(&mut self.v, n, self.dim, y.as_ref());
+        let mut out = Vec::with_capacity(s);
+        for j in (0..s).rev() {
+            out.push(pair(&self.v[2 * j * n..2 * (j + 1) * n]));
+            self.v.truncate(2 * j * n);
+            self.v.shrink_to_fit();
+        }
+        out.reverse();
+        out
     }
+}
+
+/// `out` ← the lifted pairs V·y_j, column-major n × 2s (Re x_j then Im x_j), V = `basis`.
+fn lift_into(basis: MatRef<'_, f64>, chosen: &[Chosen], out: &mut [f64]) {
+    let s = chosen.len();
+    let y = Mat::<f64>::from_fn(basis.ncols(), 2 * s, |i, j| {
+        let c = chosen[j / 2].1[i];
+        if j % 2 == 0 { c.re } else { c.im }
+    });
+    nn(out, basis, y.as_ref(), Accum::Replace, 1.0);
 }
 
 /// A wanted Ritz pair: eigenvalue, coefficients in the basis, rigid-body zero.
@@ -273,7 +354,6 @@ impl Qep<'_> {
         start: &[&[f64]],
         precondition: &Precondition<'_>,
     ) -> Result<Option<Vec<super::qep::QepPair>>, ComputeError> {
-        let n = self.pattern.n();
         let mut sub = Subspace::new(self);
         sub.add(start);
         let mut previous: Vec<(c64, f64)> = Vec::new();
@@ -286,9 +366,7 @@ impl Qep<'_> {
                     return Ok(None);
                 }
                 // too few pairs in the subspace yet: expand by all of them
-                let block = self.expansions(&sub, &all, precondition)?;
-                let columns: Vec<&[f64]> = block.chunks(n).collect();
-                if sub.add(&columns) == 0 {
+                if self.expand(&mut sub, &all, precondition)? == 0 {
                     return Ok(None);
                 }
                 continue;
@@ -315,14 +393,11 @@ impl Qep<'_> {
                 .map(|(c, _)| c.clone())
                 .collect();
             if unsettled.is_empty() {
-                let lifted = sub.lift(&chosen);
-                drop(sub);
+                let lifted = sub.into_lifted(&chosen);
                 let out: Vec<super::qep::QepPair> = chosen
                     .into_par_iter()
-                    .zip(lifted.par_chunks(2 * n))
+                    .zip(lifted)
                     .map(|((l, _, z), x)| {
-                        let (re, im) = x.split_at(n);
-                        let x: Vec<c64> = re.iter().zip(im).map(|(&a, &b)| c64::new(a, b)).collect();
                         let nx = normc(&x);
                         let x: Vec<c64> = x.into_iter().map(|v| v / nx).collect();
                         let value = if z { c64::new(0.0, 0.0) } else { l };
@@ -336,26 +411,28 @@ impl Qep<'_> {
                 return Ok(None);
             }
             previous = chosen.iter().zip(&moves).map(|(c, &mv)| (c.0, mv)).collect();
-            let block = self.expansions(&sub, &unsettled, precondition)?;
-            let columns: Vec<&[f64]> = block.chunks(n).collect();
-            let added = sub.add(&columns);
-            if added == 0 {
+            if self.expand(&mut sub, &unsettled, precondition)? == 0 {
                 return Ok(None);
             }
         }
         Ok(None)
     }
 
-    /// P⁻¹Re r and P⁻¹Im r of each pair's residual r = Q(λ)x (real part only for a real λ), column-major
-    /// n × (number of columns); one pair per task.
-    fn expansions(
+    /// Expand the subspace by P⁻¹Re r and P⁻¹Im r of each pair's residual r = Q(λ)x (the real part only for a
+    /// real λ), one pair per task: the columns are formed behind the basis, in the space they take in it
+    /// ([`Subspace::take_tail`]). Returns the number of columns added.
+    fn expand(
         &self,
-        sub: &Subspace<'_, '_>,
+        sub: &mut Subspace<'_, '_>,
         chosen: &[Chosen],
         precondition: &Precondition<'_>,
-    ) -> Result<Vec<f64>, ComputeError> {
+    ) -> Result<usize, ComputeError> {
         let n = self.pattern.n();
-        let mut x = sub.lift(chosen);
+        let dim = sub.dim;
+        sub.v.truncate(n * dim);
+        sub.v.resize(n * (dim + 2 * chosen.len()), 0.0);
+        let (head, x) = sub.v.split_at_mut(n * dim);
+        lift_into(MatRef::from_column_major_slice(head, n, dim), chosen, x);
         let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
         x.par_chunks_mut(2 * n).zip(chosen).try_for_each(|(x, (l, _, _))| {
             let l2 = l * l;
@@ -388,8 +465,8 @@ impl Qep<'_> {
                 kept += 1;
             }
         }
-        x.truncate(kept * n);
-        Ok(x)
+        sub.v.truncate(n * (dim + kept));
+        Ok(sub.take_tail())
     }
 }
 

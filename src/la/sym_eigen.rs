@@ -1079,13 +1079,14 @@ fn lanczos_run(
     probe: Option<usize>,
     locked: &[SymPair],
 ) -> Result<Vec<SymPair>, ComputeError> {
-    let (pattern, m) = (sh.pattern, sh.m);
+    let pattern = sh.pattern;
     let n = pattern.n();
-    let op = |v: &[f64], lu: &mut ShiftedSolver| -> Result<Vec<f64>, ComputeError> {
-        let mv = matvec(pattern, m, v);
-        let mut w = mv.clone();
+    let mass = MassProduct::new(pattern, sh.m);
+    // w = (K + σM)⁻¹·Mv, given Mv
+    let op = |mv: &[f64], lu: &mut ShiftedSolver| -> Result<Vec<f64>, ComputeError> {
+        let mut w = mv.to_vec();
         lu.solve_in_place(&mut w)?;
-        if correct { sh.solve(sigma, &mv, w, &mut |x| lu.solve_in_place(x)) } else { Ok(w) }
+        if correct { sh.solve(sigma, mv, w, &mut |x| lu.solve_in_place(x)) } else { Ok(w) }
     };
     // a restart starts from another random vector (the locked pairs are nearly in the first one's span)
     let mut rng = dense::XorShift::new(0x9e37_79b9_7f4a_7c15 ^ (locked.len() as u64).wrapping_mul(0x2545_f491));
@@ -1094,19 +1095,19 @@ fn lanczos_run(
     // vectors are then matrix–vector and matrix–matrix products (vectorised), not loops of dot products
     let mut basis = Basis::new(n);
     for p in locked {
-        basis.lock(&p.vector, &matvec(pattern, m, &p.vector));
+        basis.lock(&p.vector);
     }
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     // the caller scales M to a unit diagonal, so a plain random start has M-weight on every DOF
     let mut v = rng.vector(n);
-    m_orthonormalise(pattern, m, &basis, &mut v);
+    m_orthonormalise(&mass, &basis, &mut v);
     let tol = 1e-13;
     // shift-invert separates the wanted values well: first look after count + 20 steps, then every tenth
     let mut check_at = if probe.is_some() { max_steps } else { (count + 20).min(max_steps) };
     loop {
-        let mv = matvec(pattern, m, &v);
-        basis.push(&v, &mv);
-        let mut w = op(&v, lu)?;
+        let mv = mass.apply(&v);
+        basis.push(&v);
+        let mut w = op(&mv, lu)?;
         let a = dot(&mv, &w);
         alpha.push(a);
         // the three-term recurrence first (w −= αv + βv_prev, O(n)); then full reorthogonalisation (classical
@@ -1117,12 +1118,13 @@ fn lanczos_run(
         if let (Some(&b), Some(prev)) = (beta.last(), basis.column(basis.steps.wrapping_sub(2))) {
             w.iter_mut().zip(prev).for_each(|(wi, pi)| *wi -= b * pi);
         }
-        let before = dot(&w, &matvec(pattern, m, &w)).max(0.0).sqrt();
-        basis.orthogonalise(&mut w);
-        let mut mw = matvec(pattern, m, &w);
+        let mut mw = mass.apply(&w);
+        let before = dot(&w, &mw).max(0.0).sqrt();
+        basis.orthogonalise(&mut w, &mw);
+        mw = mass.apply(&w);
         if dot(&w, &mw).max(0.0).sqrt() < std::f64::consts::FRAC_1_SQRT_2 * before {
-            basis.orthogonalise(&mut w);
-            mw = matvec(pattern, m, &w);
+            basis.orthogonalise(&mut w, &mw);
+            mw = mass.apply(&w);
         }
         let bnorm = dot(&w, &mw).max(0.0).sqrt();
         let scale = alpha.iter().fold(0.0f64, |s, x| s.max(x.abs()));
@@ -1169,7 +1171,7 @@ fn lanczos_run(
             // invariant subspace found: continue with a fresh direction orthogonal to the basis
             beta.push(0.0);
             let mut fresh = rng.vector(n);
-            m_orthonormalise(pattern, m, &basis, &mut fresh);
+            m_orthonormalise(&mass, &basis, &mut fresh);
             v = fresh;
         } else {
             beta.push(bnorm);
@@ -1228,32 +1230,33 @@ impl ShiftedSolver {
     }
 }
 
-/// Lanczos vectors B and M·B, column-major n × (lead + steps): the `lead` locked vectors of earlier runs (kept
-/// only for the orthogonalisation), then the `steps` Lanczos vectors of this run.
+/// Lanczos vectors B, column-major n × (lead + steps): the `lead` locked vectors of earlier runs (kept only for
+/// the orthogonalisation), then the `steps` Lanczos vectors of this run.
+///
+/// M·B is not kept: the M inner products of a vector w with the basis are Bᵀ(Mw), one sparse product of w per
+/// orthogonalisation instead of n·steps more stored values (half the memory of a long run: 720 MB at 10⁶ DOFs
+/// and 90 steps).
 struct Basis {
     n: usize,
     lead: usize,
     steps: usize,
     b: Vec<f64>,
-    mb: Vec<f64>,
 }
 
 impl Basis {
     fn new(n: usize) -> Self {
-        Basis { n, lead: 0, steps: 0, b: Vec::new(), mb: Vec::new() }
+        Basis { n, lead: 0, steps: 0, b: Vec::new() }
     }
 
     /// A locked vector (M-orthonormal to the others), before the first Lanczos vector.
-    fn lock(&mut self, v: &[f64], mv: &[f64]) {
+    fn lock(&mut self, v: &[f64]) {
         debug_assert_eq!(self.steps, 0);
         self.b.extend_from_slice(v);
-        self.mb.extend_from_slice(mv);
         self.lead += 1;
     }
 
-    fn push(&mut self, v: &[f64], mv: &[f64]) {
+    fn push(&mut self, v: &[f64]) {
         self.b.extend_from_slice(v);
-        self.mb.extend_from_slice(mv);
         self.steps += 1;
     }
 
@@ -1268,28 +1271,57 @@ impl Basis {
         faer::MatRef::from_column_major_slice(&self.b[self.lead * self.n..], self.n, self.steps)
     }
 
-    /// w ← w − B(MB)ᵀw over the locked and the Lanczos vectors: one classical Gram–Schmidt pass in the M
-    /// inner product.
-    fn orthogonalise(&self, w: &mut [f64]) {
+    /// w ← w − B·Bᵀ(Mw) over the locked and the Lanczos vectors, `mw` = M·w: one classical Gram–Schmidt pass in
+    /// the M inner product.
+    fn orthogonalise(&self, w: &mut [f64], mw: &[f64]) {
         let columns = self.lead + self.steps;
         if columns == 0 {
             return;
         }
         let b = faer::MatRef::from_column_major_slice(&self.b, self.n, columns);
-        let mb = faer::MatRef::from_column_major_slice(&self.mb, self.n, columns);
         let mut h = Mat::<f64>::zeros(columns, 1);
-        let wr = faer::MatRef::from_column_major_slice(w, self.n, 1);
-        faer::linalg::matmul::matmul(h.as_mut(), faer::Accum::Replace, mb.transpose(), wr, 1.0, Par::Seq);
+        let mwr = faer::MatRef::from_column_major_slice(mw, self.n, 1);
+        faer::linalg::matmul::matmul(h.as_mut(), faer::Accum::Replace, b.transpose(), mwr, 1.0, Par::Seq);
         let wm = faer::MatMut::from_column_major_slice_mut(w, self.n, 1);
         faer::linalg::matmul::matmul(wm, faer::Accum::Add, b, h.as_ref(), -1.0, Par::Seq);
     }
 }
 
-fn m_orthonormalise(pattern: &Pattern, m: &[f64], basis: &Basis, v: &mut [f64]) {
-    for _ in 0..2 {
-        basis.orthogonalise(v);
+/// y = M·x in the Lanczos loop: elementwise when M is diagonal (lumped inertias without gear or shaft-mode
+/// coupling; the scaled M is then the identity to rounding), else the sparse product.
+///
+/// Why: a Lanczos step takes three to four M-products besides one solve, and the sparse product's index
+/// traffic made them the larger part of a step on a chain. The elementwise product gives the same bits: the
+/// sparse product adds only exact zeros besides m_ii·x_i to y_i = 0.
+struct MassProduct<'a> {
+    pattern: &'a Pattern,
+    m: &'a [f64],
+    diagonal: Option<Vec<f64>>,
+}
+
+impl<'a> MassProduct<'a> {
+    fn new(pattern: &'a Pattern, m: &'a [f64]) -> Self {
+        let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
+        let diagonal_only = (0..pattern.n()).all(|j| (cp[j]..cp[j + 1]).all(|p| ri[p] == j || m[p] == 0.0));
+        let diagonal =
+            diagonal_only.then(|| (0..pattern.n()).map(|i| pattern.position(i, i).map_or(0.0, |p| m[p])).collect());
+        MassProduct { pattern, m, diagonal }
     }
-    let mv = matvec(pattern, m, v);
+
+    fn apply(&self, x: &[f64]) -> Vec<f64> {
+        match &self.diagonal {
+            Some(d) => x.iter().zip(d).map(|(xi, di)| di * xi).collect(),
+            None => matvec(self.pattern, self.m, x),
+        }
+    }
+}
+
+fn m_orthonormalise(mass: &MassProduct<'_>, basis: &Basis, v: &mut [f64]) {
+    for _ in 0..2 {
+        let mv = mass.apply(v);
+        basis.orthogonalise(v, &mv);
+    }
+    let mv = mass.apply(v);
     let s = 1.0 / dot(v, &mv).sqrt();
     v.iter_mut().for_each(|x| *x *= s);
 }

@@ -112,7 +112,7 @@ pub fn modes(asm: &Assembly, opts: &ModeOptions) -> Result<Modes, ComputeError> 
     let extra = if asm.n() > crate::la::qep::DENSE_LIMIT { count.clamp(4, 40) } else { 0 };
     let (undamped, extra_vectors) = undamped_with_extra(asm, count, extra, opts)?;
     let pairs = count.min(asm.n());
-    let (damped, real_eigenvalues) = damped_from_basis(asm, pairs, &undamped, &extra_vectors, opts)?;
+    let (damped, real_eigenvalues) = damped_from_basis(asm, pairs, &undamped, extra_vectors, opts)?;
     Ok(Modes { speed: opts.speed, undamped, damped, real_eigenvalues, residual_tolerance: opts.residual_tolerance })
 }
 
@@ -338,20 +338,22 @@ pub fn damped_modes(
     undamped: &[UndampedMode],
     opts: &ModeOptions,
 ) -> Result<(Vec<DampedMode>, Vec<f64>), ComputeError> {
-    damped_from_basis(asm, pairs, undamped, &[], opts)
+    damped_from_basis(asm, pairs, undamped, Vec::new(), opts)
 }
 
-/// [`damped_modes`] with `extra` trial vectors beside the undamped modes' (the next Ritz vectors).
+/// [`damped_modes`] with `extra` trial vectors beside the undamped modes' (the next Ritz vectors). They are
+/// dropped after the first solve unless the couplings depend on frequency (then every re-evaluation solves
+/// again): at 10⁶ DOFs they are 8 MB each.
 fn damped_from_basis(
     asm: &Assembly,
     pairs: usize,
     undamped: &[UndampedMode],
-    extra: &[Vec<f64>],
+    extra: Vec<Vec<f64>>,
     opts: &ModeOptions,
 ) -> Result<(Vec<DampedMode>, Vec<f64>), ComputeError> {
     let sigma = damped_shift(asm, undamped, opts)?;
     let pattern: &Pattern = &asm.pattern;
-    let start: Vec<&[f64]> = undamped.iter().map(|u| &u.vector[..]).chain(extra.iter().map(|v| &v[..])).collect();
+    let mut extra = Some(extra);
     // one symmetric positive definite factorisation K + τM, τ = σ², preconditions every expansion of every
     // pair at every frequency (the stiffness at the first flexible mode suffices for a preconditioner)
     let projected = asm.n() > crate::la::qep::DENSE_LIMIT && undamped.iter().any(|u| !u.rigid);
@@ -362,9 +364,10 @@ fn damped_from_basis(
     } else {
         None
     };
-    let solve = |omega: f64, want: usize| {
+    let solve = |omega: f64, want: usize, extra: &[Vec<f64>]| {
         let (k, c) = asm.stiffness_damping(opts.speed, omega);
         let qep = Qep { pattern, k: &k, c: &c, m: asm.mass() };
+        let start: Vec<&[f64]> = undamped.iter().map(|u| &u.vector[..]).chain(extra.iter().map(|v| &v[..])).collect();
         match &precondition {
             Some(p) => qep.nearest_from(sigma, want, &start, &|z| p.solve_in_place(z)),
             None => qep.nearest(sigma, want),
@@ -378,7 +381,11 @@ fn damped_from_basis(
         (complex, real)
     };
     let first_flexible = undamped.iter().find(|m| !m.rigid).map_or(0.0, |m| m.omega);
-    let (base_complex, base_real) = split(solve(first_flexible, pairs)?);
+    let (base_complex, base_real) = split(solve(first_flexible, pairs, extra.as_deref().unwrap_or(&[]))?);
+    if !asm.is_frequency_dependent() {
+        extra = None;
+    }
+    let extra = extra.unwrap_or_default();
     let mut out = Vec::new();
     let check = |p: &crate::la::qep::QepPair, index: usize| -> Result<(), ComputeError> {
         if p.residual.is_nan() || p.residual > opts.residual_tolerance {
@@ -407,7 +414,7 @@ fn damped_from_basis(
             let fast = self_consistent_polish(asm, opts, lu, pair.clone())?;
             let verified = match &fast {
                 Some((p, _)) => {
-                    let (cx, _) = split(solve(p.value.im, j + 1)?);
+                    let (cx, _) = split(solve(p.value.im, j + 1, &extra)?);
                     cx.get(j).is_some_and(|q| (q.value - p.value).norm() <= 1e-9 * p.value.norm())
                 }
                 None => false,
@@ -419,7 +426,7 @@ fn damped_from_basis(
                 let mut omega = pair.value.im;
                 loop {
                     iterations += 1;
-                    let (cx, _) = split(solve(omega, j + 1)?);
+                    let (cx, _) = split(solve(omega, j + 1, &extra)?);
                     let p = cx.into_iter().nth(j).ok_or_else(|| {
                         ComputeError::failed(
                             format!("damped mode {}", j + 1),

@@ -1,9 +1,8 @@
 //! `torvib tva`: the torsional vibration calculation ([`crate::job::tva`]) on the command line.
 
-use super::{Outcome, finish_check, header, load};
+use super::{Outcome, assemble, finish_check, header, load};
 use crate::app::OutputArgs;
 use crate::app::output::Staged;
-use crate::assembly::Assembly;
 use crate::error::Error;
 use crate::job::tva::{TvaSettings, run};
 use crate::linear::tva::TorqueMeasure;
@@ -20,8 +19,8 @@ pub(super) fn tva(
     sum_of_amplitudes: bool,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
-    let model = load(&path)?;
-    let asm = Assembly::new(&model);
+    let model = std::sync::Arc::new(load(&path)?);
+    let asm = assemble(&model);
     let measure = if sum_of_amplitudes { TorqueMeasure::SumOfAmplitudes } else { TorqueMeasure::HalfRange };
     let r = run(&asm, &TvaSettings { from_rpm, to_rpm, steps, measure })?;
     let mut text = header(&model);
