@@ -194,6 +194,9 @@ impl<'q, 'a> Subspace<'q, 'a> {
         if b == 0 {
             return 0;
         }
+        // one work space for every product of this call (M·t, K·w, C·w), reused: fresh n × COLUMNS arrays each time
+        // cost a page fault per 4 KiB at 10⁶ DOFs
+        let mut work: Vec<f64> = Vec::with_capacity(2 * n * COLUMNS.min(b));
         for pass in 0..2 {
             let (head, t) = self.v.split_at_mut(n * old);
             let basis = MatRef::from_column_major_slice(head, n, old);
@@ -201,9 +204,8 @@ impl<'q, 'a> Subspace<'q, 'a> {
                 // t_j ← t_j − V·Vᵀ(M t_j), a few columns at a time
                 for chunk in t.chunks_mut(n * COLUMNS) {
                     let w = chunk.len() / n;
-                    let mt = self.qep.times_cols(m, chunk);
-                    let h = tn(basis, MatRef::from_column_major_slice(&mt, n, w));
-                    drop(mt);
+                    self.qep.times_cols_into(m, chunk, &mut work);
+                    let h = tn(basis, MatRef::from_column_major_slice(&work, n, w));
                     nn(chunk, basis, h.as_ref(), Accum::Add, -1.0);
                 }
             }
@@ -211,8 +213,8 @@ impl<'q, 'a> Subspace<'q, 'a> {
             let mut g = Mat::<f64>::zeros(b, b);
             for (c, chunk) in t.chunks(n * COLUMNS).enumerate() {
                 let w = chunk.len() / n;
-                let mt = self.qep.times_cols(m, chunk);
-                let part = tn(MatRef::from_column_major_slice(t, n, b), MatRef::from_column_major_slice(&mt, n, w));
+                self.qep.times_cols_into(m, chunk, &mut work);
+                let part = tn(MatRef::from_column_major_slice(t, n, b), MatRef::from_column_major_slice(&work, n, w));
                 g.as_mut().subcols_mut(c * COLUMNS, w).copy_from(part.as_ref());
             }
             let g = Mat::<f64>::from_fn(b, b, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
@@ -256,13 +258,13 @@ impl<'q, 'a> Subspace<'q, 'a> {
         while start < dim {
             let w = COLUMNS.min(dim - start);
             // K·w_j for the first w columns, C·w_j for the next w
-            let mut aw = vec![0.0; 2 * n * w];
+            zeroed(&mut work, 2 * n * w);
             let new = &self.v[start * n..(start + w) * n];
-            aw.par_chunks_mut(n).enumerate().for_each(|(c, y)| {
+            work.par_chunks_mut(n).enumerate().for_each(|(c, y)| {
                 let (a, j) = if c < w { (self.qep.k, c) } else { (self.qep.c, c - w) };
                 self.qep.pattern.mul_add(a, &new[j * n..(j + 1) * n], y);
             });
-            let h = tn(self.basis(), MatRef::from_column_major_slice(&aw, n, 2 * w));
+            let h = tn(self.basis(), MatRef::from_column_major_slice(&work, n, 2 * w));
             for (proj, off) in [(&mut kp, 0), (&mut cp, w)] {
                 for j in 0..w {
                     for i in 0..dim {
@@ -335,11 +337,10 @@ type Chosen = (c64, Vec<c64>, bool);
 
 impl Qep<'_> {
     /// A·x for each column of `x` (column-major, n rows), one column per task.
-    fn times_cols(&self, a: &[f64], x: &[f64]) -> Vec<f64> {
+    fn times_cols_into(&self, a: &[f64], x: &[f64], y: &mut Vec<f64>) {
         let n = self.pattern.n();
-        let mut y = vec![0.0; x.len()];
+        zeroed(y, x.len());
         y.par_chunks_mut(n).zip(x.par_chunks(n)).for_each(|(y, x)| self.pattern.mul_add(a, x, y));
-        y
     }
 
     /// Eigenpairs nearest σ (< 0) from the real trial vectors `start` (the undamped modes), by the projection
@@ -496,6 +497,12 @@ fn zero_radius(sub: &Subspace<'_, '_>, sigma: f64) -> f64 {
 fn choose(ritz: Vec<(c64, Vec<c64>)>, sigma: f64, pairs: usize, zero: f64) -> Option<Vec<Chosen>> {
     let (out, found) = select(ritz, sigma, pairs, zero);
     (found >= pairs).then_some(out)
+}
+
+/// `y` as `len` zeros, in the space it already holds where it suffices.
+fn zeroed(y: &mut Vec<f64>, len: usize) {
+    y.clear();
+    y.resize(len, 0.0);
 }
 
 fn dotr(a: &[f64], b: &[f64]) -> f64 {
