@@ -103,15 +103,20 @@ fn nn(out: &mut [f64], a: MatRef<'_, f64>, h: MatRef<'_, f64>, accum: Accum, alp
     });
 }
 
+/// Rows per block of [`right_multiply_in_place`]: each output row depends on its own row only, so any blocking
+/// gives the same bits; a small one keeps the copies small (1024 × 400 values at most, 3.3 MB per task) [-].
+const IN_PLACE_ROWS: usize = 1024;
+
 /// T ← T·W in place for T (n × b, column-major) and W (b × c), c ≤ b: the first c columns of `t` hold the
-/// product afterwards. One block of [`ROWS`] rows at a time (in parallel), each through a copy of its rows, so
-/// the work space is ROWS·b per task instead of a second n × c array.
+/// product afterwards. One block of [`IN_PLACE_ROWS`] rows at a time (in parallel), each through a copy of its
+/// rows, so the work space is IN_PLACE_ROWS·b per task instead of a second n × c array.
 fn right_multiply_in_place(t: &mut [f64], n: usize, b: usize, w: MatRef<'_, f64>) {
     let c = w.ncols();
     debug_assert!(c <= b && w.nrows() == b);
     let mut rest = MatMut::from_column_major_slice_mut(&mut t[..n * b], n, b);
     let mut views = Vec::new();
-    for (_, len) in row_blocks(n) {
+    for k in 0..n.div_ceil(IN_PLACE_ROWS) {
+        let len = IN_PLACE_ROWS.min(n - k * IN_PLACE_ROWS);
         let (top, bottom) = rest.split_at_row_mut(len);
         views.push(top);
         rest = bottom;
