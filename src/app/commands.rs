@@ -203,10 +203,17 @@ fn modes(
     shapes: rl::Shapes,
     out: &OutputArgs,
 ) -> Result<Outcome, Error> {
+    // a sign of life on a terminal: a 10⁶-DOF model takes seconds to read and tens of seconds to solve
+    let bar = phase_spinner("modes");
+    bar.set_message("reading the model");
     let model = std::sync::Arc::new(load(&path)?);
+    bar.set_message(format!("assembling {} nodes and {} elements", model.nodes.len(), model.elements.len()));
     let asm = assemble(&model);
     let opts = ModeOptions { speed: speed(&model, speed_rpm)?, count: count_arg(count)?, ..ModeOptions::default() };
+    let wanted = opts.count.unwrap_or_else(|| linear::modes::default_count(&asm)).min(asm.n());
+    bar.set_message(format!("the {wanted} lowest undamped and damped modes of {} DOFs", asm.n()));
     let m = linear::modes(&asm, &opts)?;
+    bar.finish_and_clear();
     let (u, d) = rl::modes_tables(&asm, &m);
     let mut text = header(&model);
     text += &u.render();
@@ -939,6 +946,18 @@ fn wall_time_arg(v: f64) -> Result<f64, Error> {
         .into());
     }
     Ok(v)
+}
+
+/// A spinner on stderr naming the phase of a long command (indicatif hides it when stderr is not a terminal).
+/// Dropped on an error, it clears its line, so the error message stands alone.
+fn phase_spinner(command: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new_spinner().with_finish(indicatif::ProgressFinish::AndClear);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&format!("{command} {{spinner}} {{msg}} ({{elapsed}})"))
+    {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(250));
+    bar
 }
 
 /// A spinner on stderr showing a time-domain run's phase, simulated time and steps (hidden with `--quiet`; indicatif
