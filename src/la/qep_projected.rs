@@ -285,16 +285,6 @@ impl<'q, 'a> Subspace<'q, 'a> {
         added
     }
 
-    /// x_j = V·y_j for every pair, as one product (V is read once: it is the largest array here): column-major
-    /// n × 2s, Re x_j then Im x_j.
-    fn lift(&self, chosen: &[Chosen]) -> Vec<f64> {
-        let mut x = vec![0.0; self.n() * 2 * chosen.len()];
-        lift_into(self.basis(), chosen, &mut x);
-        x
-    }
-}
-
-impl Subspace<'_, '_> {
     /// The pairs' vectors x_j = V·y_j as complex vectors, the basis consumed: V·Y is formed in V's own storage
     /// ([`right_multiply_in_place`], when there are no more of Re x_j, Im x_j than columns of V) and each vector
     /// taken from its end, the storage shortened behind it, so that the basis and the vectors are not held at
@@ -307,15 +297,12 @@ impl Subspace<'_, '_> {
             re.iter().zip(im).map(|(&a, &b)| c64::new(a, b)).collect()
         };
         if 2 * s > self.dim {
-            let lifted = self.lift(chosen);
+            let mut lifted = vec![0.0; n * 2 * s];
+            lift_into(self.basis(), chosen, &mut lifted);
             drop(self);
             return lifted.chunks(2 * n).map(pair).collect();
         }
-        let y = Mat::<f64>::from_fn(self.dim, 2 * s, |i, j| {
-            let c = chosen[j / 2].1[i];
-            if j % 2 == 0 { c.re } else { c.im }
-        });
-        right_multiply_in_place(&mut self.v, n, self.dim, y.as_ref());
+        right_multiply_in_place(&mut self.v, n, self.dim, coefficients(self.dim, chosen).as_ref());
         let mut out = Vec::with_capacity(s);
         for j in (0..s).rev() {
             out.push(pair(&self.v[2 * j * n..2 * (j + 1) * n]));
@@ -327,14 +314,18 @@ impl Subspace<'_, '_> {
     }
 }
 
-/// `out` ← the lifted pairs V·y_j, column-major n × 2s (Re x_j then Im x_j), V = `basis`.
-fn lift_into(basis: MatRef<'_, f64>, chosen: &[Chosen], out: &mut [f64]) {
-    let s = chosen.len();
-    let y = Mat::<f64>::from_fn(basis.ncols(), 2 * s, |i, j| {
+/// Y = [Re y_1, Im y_1, Re y_2, …] (dim × 2s): the pairs' coefficients in the basis as real columns.
+fn coefficients(dim: usize, chosen: &[Chosen]) -> Mat<f64> {
+    Mat::<f64>::from_fn(dim, 2 * chosen.len(), |i, j| {
         let c = chosen[j / 2].1[i];
         if j % 2 == 0 { c.re } else { c.im }
-    });
-    nn(out, basis, y.as_ref(), Accum::Replace, 1.0);
+    })
+}
+
+/// `out` ← the lifted pairs V·y_j, column-major n × 2s (Re x_j then Im x_j), V = `basis`, one product (V is
+/// read once: it is the largest array here).
+fn lift_into(basis: MatRef<'_, f64>, chosen: &[Chosen], out: &mut [f64]) {
+    nn(out, basis, coefficients(basis.ncols(), chosen).as_ref(), Accum::Replace, 1.0);
 }
 
 /// A wanted Ritz pair: eigenvalue, coefficients in the basis, rigid-body zero.
