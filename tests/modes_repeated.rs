@@ -9,6 +9,8 @@ use torvib::assembly::Assembly;
 use torvib::linear::{ModeOptions, modes};
 use torvib::model::Model;
 
+mod common;
+
 const BRANCHES: usize = 300;
 const LENGTH: usize = 10;
 const J: f64 = 10.0;
@@ -101,5 +103,48 @@ fn damped_copies_of_a_hub_with_300_equal_stiffness_proportionally_damped_branche
             i + 1,
             d.eigenvalue
         );
+    }
+}
+
+/// The tree of `peers/scale/gen_branched.py` with `branches` branches: a hub of 50 kg·m², branch b of 10
+/// inertias J = 10(1 + 0.1(b mod 7)) kg·m² (seven groups of equal branches, each eigenvalue of a group repeated
+/// once per member less one), shafts k = 1e6(1 + 0.05(i mod 3)) N·m/rad with relative dampers of 10 N·m·s/rad
+/// and an absolute damper of 5 N·m·s/rad at every tip: C is no combination of K and M.
+fn tip_damped_tree(branches: usize) -> Assembly {
+    let mut t = String::from("name = 'tree with tip dampers'\n[[inertia]]\nname = 'hub'\ninertia = 50.0\n");
+    for b in 0..branches {
+        for i in 1..=LENGTH {
+            let (j, c) = (10.0 * (1.0 + 0.1 * (b % 7) as f64), if i == LENGTH { 5.0 } else { 0.0 });
+            t += &format!("[[inertia]]\nname = 'b{b}_{i}'\ninertia = {j}\ndamping = {c}\n");
+        }
+    }
+    for b in 0..branches {
+        for i in 1..=LENGTH {
+            let from = if i == 1 { "hub".to_string() } else { format!("b{b}_{}", i - 1) };
+            let k = 1.0e6 * (1.0 + 0.05 * (i % 3) as f64);
+            t += &format!(
+                "[[shaft]]\nname = 's{b}_{i}'\nfrom = '{from}'\nto = 'b{b}_{i}'\nstiffness = {k}\ndamping = 10.0\n"
+            );
+        }
+    }
+    Assembly::new(&Model::from_toml(&t, "tree.toml").unwrap_or_else(|e| panic!("{e}")))
+}
+
+#[test]
+fn damped_pairs_of_a_tip_damped_tree_with_repeated_eigenvalues_equal_the_dense_qep_to_1e9() {
+    // 60 branches, 601 DOFs: the sparse route (above 400), whose inverse iteration factorises Q(λ) of a hub with
+    // 60 neighbours; the companion form of the same matrices solved densely is the reference
+    let asm = tip_damped_tree(60);
+    let count = 30;
+    let r =
+        modes(&asm, &ModeOptions { count: Some(count), ..ModeOptions::default() }).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.damped.len(), count);
+    let dense = common::dense_qep_eigenvalues(&asm);
+    let mut upper: Vec<c64> = dense.iter().copied().filter(|l| l.im > 1e-8 * l.norm()).collect();
+    upper.sort_by(|a, b| a.im.total_cmp(&b.im));
+    for (i, m) in r.damped.iter().enumerate() {
+        assert!(m.residual <= 1e-10, "pair {}: residual {:e}", i + 1, m.residual);
+        let rel = (m.eigenvalue - upper[i]).norm() / upper[i].norm();
+        assert!(rel <= 1e-9, "pair {}: {:?} against the dense {:?} (relative {rel:e})", i + 1, m.eigenvalue, upper[i]);
     }
 }

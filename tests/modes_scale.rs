@@ -3,11 +3,14 @@
 //! quadratic eigenproblem of the same matrices (an independent code path: faer's dense eigenvalues of the
 //! first-order companion form).
 
-use faer::{Mat, c64};
+use faer::c64;
 use torvib::assembly::Assembly;
 use torvib::linear::modes::undamped_modes;
 use torvib::linear::{ModeOptions, modes};
 use torvib::model::Model;
+
+mod common;
+use common::dense_qep_eigenvalues;
 
 /// A free-free chain of `n` inertias `j` [kg·m²] joined by `n − 1` shafts `k` [N·m/rad]; with `damped`, distinct
 /// absolute dampers 0.5–0.7 N·m·s/rad and relative dampers 20–32 N·m·s/rad (a pattern of periods 3 and 5, so C
@@ -61,27 +64,6 @@ fn free_free_chain_of_10000_inertias_lowest_30_modes_equal_the_closed_form_to_1e
 #[test]
 fn free_free_chain_of_100000_inertias_lowest_12_modes_equal_the_closed_form_to_1e9() {
     assert_chain_modes_match_closed_form(100_000, 12);
-}
-
-/// Every eigenvalue of λ²M + λC + K from the dense 2n × 2n companion form [[0, I], [−M⁻¹K, −M⁻¹C]]
-/// (lumped, diagonal M) [1/s].
-fn dense_qep_eigenvalues(asm: &Assembly) -> Vec<c64> {
-    let (k, c) = asm.stiffness_damping(0.0, 0.0);
-    let p = &asm.pattern;
-    let (kd, cd, md) = (p.to_dense(&k), p.to_dense(&c), p.to_dense(asm.mass()));
-    let n = kd.nrows();
-    for jj in 0..n {
-        for i in 0..n {
-            assert!(i == jj || md[(i, jj)] == 0.0, "lumped M expected");
-        }
-    }
-    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |r, col| match (r < n, col < n) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(col - n == r)),
-        (false, true) => -kd[(r - n, col)] / md[(r - n, r - n)],
-        (false, false) => -cd[(r - n, col - n)] / md[(r - n, r - n)],
-    });
-    a.eigenvalues().unwrap_or_else(|e| panic!("{e:?}"))
 }
 
 #[test]

@@ -1,6 +1,9 @@
-//! Small dense helpers: a deterministic random generator for starting vectors and diagonal balancing.
+//! Small dense helpers: a deterministic random generator for starting vectors, diagonal balancing, and the
+//! in-place change of basis of a tall matrix that the eigensolvers' restarts and lifts share.
 
-use faer::Mat;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
+use rayon::prelude::*;
 
 /// xorshift64* generator: deterministic starting vectors make every run reproducible.
 pub struct XorShift(u64);
@@ -73,4 +76,29 @@ pub fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
         }
     }
     (b, d)
+}
+
+/// Rows per block of [`right_multiply_in_place`]: each output row depends on its own row only, so any blocking
+/// gives the same bits; a small one keeps the copies small (1024 × 400 values, 3.3 MB per task, for the
+/// damped projection's largest basis) [-].
+const IN_PLACE_ROWS: usize = 1024;
+
+/// T ← T·W in place for T (n × b, column-major) and W (b × c), c ≤ b: the first c columns of `t` hold the
+/// product afterwards. One block of [`IN_PLACE_ROWS`] rows at a time (in parallel), each through a copy of its
+/// rows, so the work space is IN_PLACE_ROWS·b per task instead of a second n × c array.
+pub(crate) fn right_multiply_in_place(t: &mut [f64], n: usize, b: usize, w: MatRef<'_, f64>) {
+    let c = w.ncols();
+    debug_assert!(c <= b && w.nrows() == b);
+    let mut rest = MatMut::from_column_major_slice_mut(&mut t[..n * b], n, b);
+    let mut views = Vec::new();
+    for k in 0..n.div_ceil(IN_PLACE_ROWS) {
+        let len = IN_PLACE_ROWS.min(n - k * IN_PLACE_ROWS);
+        let (top, bottom) = rest.split_at_row_mut(len);
+        views.push(top);
+        rest = bottom;
+    }
+    views.into_par_iter().for_each(|mut v| {
+        let rows = v.as_ref().to_owned();
+        matmul(v.as_mut().subcols_mut(0, c), Accum::Replace, rows.as_ref(), w, 1.0, Par::Seq);
+    });
 }

@@ -5,11 +5,14 @@ mod ldlt;
 mod pattern;
 mod sparse_ldlt;
 mod sparse_lu;
+mod zsolve;
 
 pub use ldlt::{LANES, LdltLanes, SymmetricLdlt};
 pub use pattern::Pattern;
 pub use sparse_ldlt::SparseLdltReal;
 pub use sparse_lu::{SparseLuComplex, SparseLuReal};
+pub(crate) use zsolve::ZSolverProto;
+pub use zsolve::{BACKWARD_ERROR_TOLERANCE, ZSolver};
 pub mod dense;
 pub mod qep;
 mod qep_projected;

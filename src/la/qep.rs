@@ -19,7 +19,7 @@
 //! References: Tisseur & Meerbergen (2001), "The quadratic eigenvalue problem", SIAM Review 43;
 //! Ruhe (1973), "Algorithms for the nonlinear eigenvalue problem", SIAM J. Numer. Anal. 10.
 
-use super::{Pattern, SparseLuComplex, SparseLuReal, dense};
+use super::{Pattern, SparseLuReal, ZSolver, dense};
 use crate::error::ComputeError;
 use faer::prelude::*;
 use faer::{Mat, c64};
@@ -62,7 +62,7 @@ impl Qep<'_> {
         let n = self.pattern.n();
         let raw = if n <= DENSE_LIMIT { self.dense_all(sigma)? } else { self.arnoldi(sigma, pairs)? };
         let (out, _) = select(raw, sigma, pairs, 1e-6 * sigma.abs());
-        let mut lu = SparseLuComplex::new(self.pattern)?;
+        let mut lu = ZSolver::new(self.pattern)?;
         let mut polished = Vec::with_capacity(out.len());
         for (l, x, z) in out {
             if z {
@@ -78,7 +78,7 @@ impl Qep<'_> {
 
     /// [`Qep::nearest`] by the projection onto the undamped modes `start` ([`Qep::nearest_projected`]), the
     /// Arnoldi route when that does not settle. Only pairs whose residual exceeds [`POLISH_ABOVE`] are
-    /// polished (complex sparse LU of Q(λ)); the others keep the projection's pair and its residual.
+    /// polished (a complex factorisation of Q(λ) per step, [`ZSolver`]); the others keep the projection's pair and its residual.
     pub fn nearest_from(
         &self,
         sigma: f64,
@@ -90,7 +90,7 @@ impl Qep<'_> {
         let Some(found) = found else {
             return self.nearest(sigma, pairs);
         };
-        let mut lu: Option<SparseLuComplex> = None;
+        let mut lu: Option<ZSolver> = None;
         let mut out = Vec::with_capacity(found.len());
         for p in found {
             if p.residual <= POLISH_ABOVE {
@@ -99,7 +99,7 @@ impl Qep<'_> {
             }
             let lu = match &mut lu {
                 Some(lu) => lu,
-                None => lu.insert(SparseLuComplex::new(self.pattern)?),
+                None => lu.insert(ZSolver::new(self.pattern)?),
             };
             if p.value.norm() == 0.0 {
                 let x = self.polish_zero(lu, sigma, p.vector);
@@ -118,23 +118,21 @@ impl Qep<'_> {
     /// stiff shaft sits at the residual tolerance; Q(λ) is not usable at λ = 0 (K is singular). K + τM keeps
     /// the rigid-body direction and damps every flexible one by τ/(ω_j² + τ) ≤ 10⁻³/(1/16) per step (σ is a
     /// quarter of the first flexible frequency). A failed factorisation keeps the vector as it came.
-    fn polish_zero(&self, lu: &mut SparseLuComplex, sigma: f64, x: Vec<c64>) -> Vec<c64> {
+    fn polish_zero(&self, lu: &mut ZSolver, sigma: f64, x: Vec<c64>) -> Vec<c64> {
         let normalise = |x: Vec<c64>| {
             let nx = normc(&x);
             x.into_iter().map(|v| v / nx).collect::<Vec<c64>>()
         };
         let tau = 1e-3 * sigma * sigma;
         let values: Vec<c64> = self.k.iter().zip(self.m).map(|(k, m)| c64::new(k + tau * m, 0.0)).collect();
-        if lu.factor(&values).is_err() {
-            return normalise(x);
-        }
+        let mass: Vec<c64> = self.m.iter().map(|&v| c64::new(v, 0.0)).collect();
         let mut best = normalise(x);
         let mut best_residual = self.residual(c64::new(0.0, 0.0), &best);
         let mut current = best.clone();
         for _ in 0..4 {
             let mut z = vec![c64::new(0.0, 0.0); current.len()];
-            self.pattern.mul_add(&self.m.iter().map(|&v| c64::new(v, 0.0)).collect::<Vec<c64>>(), &current, &mut z);
-            if lu.solve_in_place(&mut z).is_err() {
+            self.pattern.mul_add(&mass, &current, &mut z);
+            if lu.solve(&values, &mut z).is_err() {
                 break;
             }
             current = normalise(z);
@@ -382,7 +380,7 @@ impl Qep<'_> {
     }
 
     /// Nonlinear inverse iteration from an approximate pair; returns the polished pair with its residual.
-    pub fn polish(&self, lu: &mut SparseLuComplex, lambda: c64, x: Vec<c64>) -> Result<QepPair, ComputeError> {
+    pub fn polish(&self, lu: &mut ZSolver, lambda: c64, x: Vec<c64>) -> Result<QepPair, ComputeError> {
         let n = self.pattern.n();
         let mut lam = lambda;
         let mut x = x;
@@ -396,15 +394,12 @@ impl Qep<'_> {
             for p in 0..qv.len() {
                 qv[p] = lam * lam * self.m[p] + lam * self.c[p] + self.k[p];
             }
-            if lu.factor(&qv).is_err() {
-                break; // Q(λ) exactly singular: λ is an eigenvalue to working precision
-            }
             // rhs = Q'(λ)x = (2λM + C)x
             let dq: Vec<c64> = (0..qv.len()).map(|p| lam * 2.0 * self.m[p] + self.c[p]).collect();
             let mut u = vec![c64::new(0.0, 0.0); n];
             self.pattern.mul_add(&dq, &x, &mut u);
-            if lu.solve_in_place(&mut u).is_err() {
-                break;
+            if lu.solve(&qv, &mut u).is_err() {
+                break; // Q(λ) singular to working precision: λ is an eigenvalue
             }
             let xu: c64 = x.iter().zip(&u).map(|(a, b)| a.conj() * b).sum();
             if xu.norm() == 0.0 || !xu.re.is_finite() {

@@ -29,6 +29,7 @@
 //! References: Voss (2004), "An Arnoldi method for nonlinear eigenvalue problems", BIT 44 (nonlinear
 //! Arnoldi / residual expansion); Tisseur & Meerbergen (2001), SIAM Review 43, §6 (projection of a QEP).
 
+use super::dense::right_multiply_in_place;
 use super::qep::{Qep, dense_shift_invert, select};
 use crate::error::ComputeError;
 use faer::linalg::matmul::matmul;
@@ -100,30 +101,6 @@ fn nn(out: &mut [f64], a: MatRef<'_, f64>, h: MatRef<'_, f64>, accum: Accum, alp
     views.into_par_iter().for_each(|(r, v)| {
         let len = v.nrows();
         matmul(v, accum, a.subrows(r, len), h, alpha, Par::Seq);
-    });
-}
-
-/// Rows per block of [`right_multiply_in_place`]: each output row depends on its own row only, so any blocking
-/// gives the same bits; a small one keeps the copies small (1024 × 400 values at most, 3.3 MB per task) [-].
-const IN_PLACE_ROWS: usize = 1024;
-
-/// T ← T·W in place for T (n × b, column-major) and W (b × c), c ≤ b: the first c columns of `t` hold the
-/// product afterwards. One block of [`IN_PLACE_ROWS`] rows at a time (in parallel), each through a copy of its
-/// rows, so the work space is IN_PLACE_ROWS·b per task instead of a second n × c array.
-fn right_multiply_in_place(t: &mut [f64], n: usize, b: usize, w: MatRef<'_, f64>) {
-    let c = w.ncols();
-    debug_assert!(c <= b && w.nrows() == b);
-    let mut rest = MatMut::from_column_major_slice_mut(&mut t[..n * b], n, b);
-    let mut views = Vec::new();
-    for k in 0..n.div_ceil(IN_PLACE_ROWS) {
-        let len = IN_PLACE_ROWS.min(n - k * IN_PLACE_ROWS);
-        let (top, bottom) = rest.split_at_row_mut(len);
-        views.push(top);
-        rest = bottom;
-    }
-    views.into_par_iter().for_each(|mut v| {
-        let rows = v.as_ref().to_owned();
-        matmul(v.as_mut().subcols_mut(0, c), Accum::Replace, rows.as_ref(), w, 1.0, Par::Seq);
     });
 }
 

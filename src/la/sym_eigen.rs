@@ -5,8 +5,9 @@
 //! symmetric diagonal scaling by M (unit inertia on every DOF):
 //! - dense (n ≤ [`DENSE_LIMIT`]): Cholesky K + σM = LLᵀ, then the symmetric eigenproblem of L⁻¹ M L⁻ᵀ; pairs
 //!   far above σ come from the standard form of the Cholesky of M instead;
-//! - sparse: Lanczos with full M-reorthogonalisation on the sparse Cholesky of K + σM, extended until the
-//!   wanted Ritz pairs converge.
+//! - sparse: Lanczos with full M-reorthogonalisation on the sparse Cholesky of K + σM, thick-restarted when its
+//!   basis reaches three times the wanted vectors (memory O(n·k)), until the wanted Ritz pairs converge; the
+//!   inertia of K − cM then checks that no copy of a repeated eigenvalue is missing.
 //!
 //! Both factorisations hold the assembled K + σM, whose k_ii = Σ k_e is rounded; when the caller gives the
 //! elements' K·x ([`Elementwise`]), every shift-inverted solve is corrected to it by conjugate gradients that
@@ -1023,7 +1024,8 @@ fn lanczos_lowest(
     let n = pattern.n();
     let (sigma, mut lu) = ShiftedSolver::new(pattern, sh.k, m, sigma)?;
     let corrected = sh.misrepresents(sigma, &mut |x| lu.solve_in_place(x))?;
-    let mut found = lanczos_run(sh, sigma, &mut lu, corrected, count, extra, probe, &[])?;
+    let first = Run { count, extra, probe, locked: &[], columns: None };
+    let (mut found, _) = lanczos_run(sh, sigma, &mut lu, corrected, &first)?;
     let done = |found: Vec<SymPair>, solver: ShiftedSolver| Ok((found, Operator { sigma, solver, corrected }));
     if probe.is_some() || corrected {
         // a probe wants the scale only; with corrected solves the operator is the elements' K, whose inertia the
@@ -1050,7 +1052,8 @@ fn lanczos_lowest(
         }
         restarts += 1;
         let locked: Vec<SymPair> = found.drain(..wanted).collect();
-        let more = lanczos_run(sh, sigma, &mut lu, corrected, count, extra, None, &locked)?;
+        let again = Run { count, extra, probe: None, locked: &locked, columns: None };
+        let (more, _) = lanczos_run(sh, sigma, &mut lu, corrected, &again)?;
         found = inertia::merge(locked, more, count, extra);
     }
 }
@@ -1067,18 +1070,68 @@ struct Operator {
 /// at least one more copy of every repeated eigenvalue among the wanted ones.
 const MAX_RESTARTS: usize = 40;
 
+/// Most columns of a Lanczos basis for `wanted` Ritz vectors before it is restarted [-]: three times as many,
+/// and at least 40 more. Measured on the hub with 10 000 branches (100 000 DOFs, 30 + 30 modes; its repeated
+/// eigenvalues make Lanczos take 250–430 steps unrestarted): 2× took 20–22 s and 0.48–0.56 GB, 3× 17.7 s and
+/// 0.45 GB, no restart 27.5 s and 0.66 GB; a chain converges in 71 steps, before any restart.
+fn restart_columns(wanted: usize) -> usize {
+    (3 * wanted).max(wanted + 40)
+}
+
+/// Ritz vectors kept at a thick restart of a basis of `columns` for `wanted` [-]: the wanted ones and half of
+/// the rest (the next Ritz vectors hold what the wanted ones still miss).
+fn kept_at_restart(wanted: usize, columns: usize) -> usize {
+    wanted + (columns - wanted) / 2
+}
+
+/// Most thick restarts of one Lanczos run [-]: each adds at least 20 new directions; a run that needs more
+/// fails with its worst residual estimate instead of going on.
+const MAX_CYCLES: usize = 200;
+
+/// What one [`lanczos_run`] is to find.
+struct Run<'l> {
+    /// Ritz pairs that must converge [-].
+    count: usize,
+    /// Ritz vectors returned after them as they are [-].
+    extra: usize,
+    /// `Some(steps)`: a probe of the spectrum's scale, values only, after that many steps, converged or not.
+    probe: Option<usize>,
+    /// Pairs found by earlier runs: the run stays M-orthogonal to them.
+    locked: &'l [SymPair],
+    /// Most basis columns before a thick restart; `None` for [`restart_columns`] [-].
+    columns: Option<usize>,
+}
+
+/// What a [`lanczos_run`] took (read by the tests: the modal results report residuals, not solver steps).
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(not(test), allow(dead_code))]
+struct RunStats {
+    /// Solves with the shifted operator [-].
+    steps: usize,
+    /// Thick restarts [-].
+    restarts: usize,
+    /// The basis' most columns [-].
+    columns: usize,
+}
+
 /// One Lanczos run of [`lanczos_lowest`] on the solver `lu` at `sigma`, M-orthogonal to the `locked` pairs.
-#[allow(clippy::too_many_arguments)]
+///
+/// Thick-restarted (Wu & Simon 2000, "Thick-restart Lanczos method for large symmetric eigenvalue problems",
+/// SIAM J. Matrix Anal. Appl. 22(2)): when the basis reaches [`restart_columns`] it is replaced in place by
+/// its [`kept_at_restart`] largest Ritz vectors Y = B·S, and the recurrence goes on from the last residual
+/// direction, so memory is O(n·(count + extra)), not O(n·steps). The projected matrix is then
+/// diag(θ) bordered by the coupling β·s_last,i of each kept vector to the new one (an arrow), followed by the
+/// tridiagonal part; the residual estimate β·|s_last,i| holds as before. A run that converges before the
+/// first restart is plain Lanczos (the same arithmetic). Every vector is reorthogonalised against the whole
+/// basis, as in ARPACK's restarted Lanczos: with the basis bounded, that costs O(n·columns) per step.
 fn lanczos_run(
     sh: &Shifted<'_>,
     sigma: f64,
     lu: &mut ShiftedSolver,
     correct: bool,
-    count: usize,
-    extra: usize,
-    probe: Option<usize>,
-    locked: &[SymPair],
-) -> Result<Vec<SymPair>, ComputeError> {
+    run: &Run<'_>,
+) -> Result<(Vec<SymPair>, RunStats), ComputeError> {
+    let Run { count, extra, probe, locked, .. } = *run;
     let pattern = sh.pattern;
     let n = pattern.n();
     let mass = MassProduct::new(pattern, sh.m);
@@ -1090,34 +1143,49 @@ fn lanczos_run(
     };
     // a restart starts from another random vector (the locked pairs are nearly in the first one's span)
     let mut rng = dense::XorShift::new(0x9e37_79b9_7f4a_7c15 ^ (locked.len() as u64).wrapping_mul(0x2545_f491));
-    let max_steps = probe.unwrap_or(n).min(n - locked.len());
-    // the Lanczos vectors and their M-products, column-major n × steps: the reorthogonalisation and the Ritz
-    // vectors are then matrix–vector and matrix–matrix products (vectorised), not loops of dot products
-    let mut basis = Basis::new(n);
+    // the basis can hold no more than the space M-orthogonal to the locked vectors; probes run their few steps
+    // without a restart
+    let room = n - locked.len();
+    let wanted = (count + extra).min(room);
+    let columns = probe.or(run.columns).unwrap_or_else(|| restart_columns(wanted)).min(room);
+    // the Lanczos vectors, column-major n × steps: the reorthogonalisation and the Ritz vectors are then
+    // matrix–vector and matrix–matrix products (vectorised), not loops of dot products
+    let mut basis = Basis::new(n, locked.len() + columns);
     for p in locked {
         basis.lock(&p.vector);
     }
-    let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    // the projected matrix: `theta` and `arrow` of the vectors kept at the last restart, then the
+    // tridiagonal part of the steps since
+    let mut projected = Projected::default();
     // the caller scales M to a unit diagonal, so a plain random start has M-weight on every DOF
     let mut v = rng.vector(n);
     m_orthonormalise(&mass, &basis, &mut v);
     let tol = 1e-13;
     // shift-invert separates the wanted values well: first look after count + 20 steps, then every tenth
-    let mut check_at = if probe.is_some() { max_steps } else { (count + 20).min(max_steps) };
+    let mut check_at = if probe.is_some() { columns } else { (count + 20).min(columns) };
+    let (mut cycles, mut total_steps) = (0usize, 0usize);
     loop {
         let mv = mass.apply(&v);
         basis.push(&v);
+        total_steps += 1;
         let mut w = op(&mv, lu)?;
         let a = dot(&mv, &w);
-        alpha.push(a);
-        // the three-term recurrence first (w −= αv + βv_prev, O(n)); then full reorthogonalisation (classical
-        // Gram–Schmidt in the M inner product) removes what rounding left along the older vectors, a second
-        // pass only when the first removed most of w (Daniel, Gragg, Kaufman & Stewart 1976: ‖w‖_M fell below
-        // 1/√2 of itself), which after the recurrence is rare: a pass reads the whole basis twice
+        // the recurrence first (w −= αv + βv_prev, or the arrow's Σ β s_i y_i right after a restart, O(n·kept)
+        // once per cycle); then full reorthogonalisation (classical Gram–Schmidt in the M inner product)
+        // removes what rounding left along the older vectors, a second pass only when the first removed most
+        // of w (Daniel, Gragg, Kaufman & Stewart 1976: ‖w‖_M fell below 1/√2 of itself), which after the
+        // recurrence is rare: a pass reads the whole basis twice
         w.iter_mut().zip(&v).for_each(|(wi, vi)| *wi -= a * vi);
-        if let (Some(&b), Some(prev)) = (beta.last(), basis.column(basis.steps.wrapping_sub(2))) {
+        let kept = projected.theta.len();
+        if basis.steps == kept + 1 {
+            for (i, &c) in projected.arrow.iter().enumerate() {
+                let y = basis.column(i).expect("a kept vector");
+                w.iter_mut().zip(y).for_each(|(wi, yi)| *wi -= c * yi);
+            }
+        } else if let (Some(&b), Some(prev)) = (projected.beta.last(), basis.column(basis.steps.wrapping_sub(2))) {
             w.iter_mut().zip(prev).for_each(|(wi, pi)| *wi -= b * pi);
         }
+        projected.alpha.push(a);
         let mut mw = mass.apply(&w);
         let before = dot(&w, &mw).max(0.0).sqrt();
         basis.orthogonalise(&mut w, &mw);
@@ -1127,23 +1195,29 @@ fn lanczos_run(
             mw = mass.apply(&w);
         }
         let bnorm = dot(&w, &mw).max(0.0).sqrt();
-        let scale = alpha.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        let scale = projected.scale();
         let steps = basis.steps;
         let breakdown = bnorm <= 1e-14 * scale;
-        if steps >= check_at || steps == max_steps {
-            let (theta, s) = tridiagonal_eigen(&alpha, &beta)?;
+        let full = steps == columns;
+        if steps >= check_at || full {
+            let (theta, s) = projected.eigen()?;
             // largest θ first
             let mut order: Vec<usize> = (0..steps).collect();
             order.sort_by(|&x, &y| theta[y].total_cmp(&theta[x]));
-            let wanted = &order[..count.min(steps)];
-            let converged = wanted.iter().all(|&i| bnorm * s[(steps - 1, i)].abs() <= tol * theta[i].abs());
-            if (converged && wanted.len() == count) || steps == max_steps {
+            let first = &order[..count.min(steps)];
+            let estimate = |i: usize| bnorm * s[(steps - 1, i)].abs() / theta[i].abs();
+            let converged = first.iter().all(|&i| estimate(i) <= tol);
+            // the basis spans all the room (exact), or a probe has taken its steps
+            let last = steps == room || (full && probe.is_some());
+            if (converged && first.len() == count) || last {
+                let stats = RunStats { steps: total_steps, restarts: cycles, columns };
                 if probe.is_some() {
                     // a probe wants the scale of the spectrum: values only, no Ritz vectors (n·steps each)
-                    return Ok(wanted
+                    let values = first
                         .iter()
                         .map(|&i| SymPair { value: 1.0 / theta[i] - sigma, vector: Vec::new(), residual: 0.0 })
-                        .collect());
+                        .collect();
+                    return Ok((values, stats));
                 }
                 let chosen = &order[..(count + extra).min(steps)];
                 // X = B·S for the chosen Ritz vectors, one product (B is read once)
@@ -1163,20 +1237,93 @@ fn lanczos_run(
                     let x = (0..n).map(|r| xs[(r, c)]).collect();
                     out.push(SymPair { value: 1.0 / theta[i] - sigma, vector: x, residual: 0.0 });
                 }
-                return Ok(out);
+                return Ok((out, stats));
             }
-            check_at = (steps + 10).min(max_steps);
+            if full {
+                if cycles == MAX_CYCLES {
+                    let worst = first.iter().map(|&i| estimate(i)).fold(0.0f64, f64::max);
+                    return Err(ComputeError::failed(
+                        "undamped modes: Lanczos",
+                        format!(
+                            "the lowest {count} not converged after {cycles} restarts ({total_steps} steps): \
+                             worst relative residual estimate {worst:.3e} against {tol:e}"
+                        ),
+                    ));
+                }
+                cycles += 1;
+                // thick restart: the basis becomes its largest Ritz vectors, the recurrence goes on from w
+                let keep = &order[..kept_at_restart(wanted, columns).min(steps)];
+                let sk = Mat::<f64>::from_fn(steps, keep.len(), |r, c| s[(r, keep[c])]);
+                basis.restart(sk.as_ref());
+                projected = Projected {
+                    theta: keep.iter().map(|&i| theta[i]).collect(),
+                    arrow: keep.iter().map(|&i| if breakdown { 0.0 } else { bnorm * s[(steps - 1, i)] }).collect(),
+                    ..Projected::default()
+                };
+                check_at = (keep.len() + 10).min(columns);
+                if breakdown {
+                    let mut fresh = rng.vector(n);
+                    m_orthonormalise(&mass, &basis, &mut fresh);
+                    v = fresh;
+                } else {
+                    v = w.iter().map(|x| x / bnorm).collect();
+                }
+                continue;
+            }
+            check_at = (steps + 10).min(columns);
         }
         if breakdown {
             // invariant subspace found: continue with a fresh direction orthogonal to the basis
-            beta.push(0.0);
+            projected.beta.push(0.0);
             let mut fresh = rng.vector(n);
             m_orthonormalise(&mass, &basis, &mut fresh);
             v = fresh;
         } else {
-            beta.push(bnorm);
+            projected.beta.push(bnorm);
             v = w.iter().map(|x| x / bnorm).collect();
         }
+    }
+}
+
+/// The matrix Lanczos projects onto its basis, BᵀM(K + σM)⁻¹MB: the Ritz values `theta` of the vectors kept at
+/// the last thick restart on the diagonal, bordered by their couplings `arrow` to the first vector after it,
+/// then the tridiagonal part (`alpha` on the diagonal, `beta` beside it) [rad⁻²·s²].
+#[derive(Default)]
+struct Projected {
+    theta: Vec<f64>,
+    arrow: Vec<f64>,
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+}
+
+impl Projected {
+    /// The largest |entry| on the diagonal, the scale for a breakdown [rad⁻²·s²].
+    fn scale(&self) -> f64 {
+        self.theta.iter().chain(&self.alpha).fold(0.0f64, |s, x| s.max(x.abs()))
+    }
+
+    /// Eigenvalues and eigenvectors (columns), in the dense solver's order.
+    fn eigen(&self) -> Result<(Vec<f64>, Mat<f64>), ComputeError> {
+        let kept = self.theta.len();
+        let m = kept + self.alpha.len();
+        let t = Mat::<f64>::from_fn(m, m, |i, j| {
+            let (lo, hi) = (i.min(j), i.max(j));
+            if hi < kept {
+                if i == j { self.theta[i] } else { 0.0 }
+            } else if lo < kept {
+                if hi == kept { self.arrow[lo] } else { 0.0 }
+            } else if i == j {
+                self.alpha[i - kept]
+            } else if hi == lo + 1 {
+                self.beta[lo - kept]
+            } else {
+                0.0
+            }
+        });
+        let e = t
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|e| ComputeError::failed("Lanczos: projected eigensolver", format!("{e:?}")))?;
+        Ok(((0..m).map(|i| e.S()[i]).collect(), e.U().to_owned()))
     }
 }
 
@@ -1244,8 +1391,9 @@ struct Basis {
 }
 
 impl Basis {
-    fn new(n: usize) -> Self {
-        Basis { n, lead: 0, steps: 0, b: Vec::new() }
+    /// An empty basis with room for `columns` vectors (reserved once: the basis never grows past it).
+    fn new(n: usize, columns: usize) -> Self {
+        Basis { n, lead: 0, steps: 0, b: Vec::with_capacity(n * columns) }
     }
 
     /// A locked vector (M-orthonormal to the others), before the first Lanczos vector.
@@ -1258,6 +1406,15 @@ impl Basis {
     fn push(&mut self, v: &[f64]) {
         self.b.extend_from_slice(v);
         self.steps += 1;
+    }
+
+    /// Thick restart: the Lanczos vectors become B·S, S of `steps` rows (the locked vectors stay), in place.
+    fn restart(&mut self, s: faer::MatRef<'_, f64>) {
+        debug_assert_eq!(s.nrows(), self.steps);
+        let start = self.lead * self.n;
+        dense::right_multiply_in_place(&mut self.b[start..], self.n, self.steps, s);
+        self.steps = s.ncols();
+        self.b.truncate(start + self.steps * self.n);
     }
 
     /// Lanczos vector `j`, if there is one.
@@ -1326,26 +1483,6 @@ fn m_orthonormalise(mass: &MassProduct<'_>, basis: &Basis, v: &mut [f64]) {
     v.iter_mut().for_each(|x| *x *= s);
 }
 
-/// Eigen-decomposition of the symmetric tridiagonal matrix with diagonal `a` and off-diagonal `b`.
-fn tridiagonal_eigen(a: &[f64], b: &[f64]) -> Result<(Vec<f64>, Mat<f64>), ComputeError> {
-    let m = a.len();
-    let t = Mat::<f64>::from_fn(m, m, |i, j| {
-        if i == j {
-            a[i]
-        } else if i + 1 == j {
-            b[i]
-        } else if j + 1 == i {
-            b[j]
-        } else {
-            0.0
-        }
-    });
-    let e = t
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| ComputeError::failed("Lanczos: tridiagonal eigensolver", format!("{e:?}")))?;
-    Ok(((0..m).map(|i| e.S()[i]).collect(), e.U().to_owned()))
-}
-
 /// y = A·x on the pattern.
 pub fn matvec(pattern: &Pattern, a: &[f64], x: &[f64]) -> Vec<f64> {
     let mut y = vec![0.0; x.len()];
@@ -1359,4 +1496,73 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fixed–free chain of `n` inertias `j` and springs `k` (the first to ground): K tridiagonal, M = jI.
+    fn fixed_free_chain(n: usize, j: f64, k: f64) -> (Pattern, Vec<f64>, Vec<f64>) {
+        let pattern = Pattern::new(n, (0..n - 1).flat_map(|i| [(i, i + 1), (i + 1, i)]));
+        let (mut kv, mut mv) = (vec![0.0; pattern.nnz()], vec![0.0; pattern.nnz()]);
+        for i in 0..n {
+            kv[pattern.position(i, i).expect("diagonal")] = if i + 1 < n { 2.0 * k } else { k };
+            mv[pattern.position(i, i).expect("diagonal")] = j;
+            if i + 1 < n {
+                kv[pattern.position(i, i + 1).expect("upper")] = -k;
+                kv[pattern.position(i + 1, i).expect("lower")] = -k;
+            }
+        }
+        (pattern, kv, mv)
+    }
+
+    /// λ_j = (4k/J)·sin²((2j − 1)π/(2(2n + 1))), j = 1, 2, …: the fixed–free second-difference matrix (Strang,
+    /// *Computational Science and Engineering* (2007), §1.5) [rad²/s²].
+    fn fixed_free_value(n: usize, j: f64, k: f64, mode: usize) -> f64 {
+        let s = ((2 * mode - 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64)).sin();
+        4.0 * k / j * s * s
+    }
+
+    fn run(pattern: &Pattern, k: &[f64], m: &[f64], count: usize, columns: Option<usize>) -> (Vec<SymPair>, RunStats) {
+        let sh = Shifted { pattern, k, m, elements: None };
+        let (sigma, mut lu) = ShiftedSolver::new(pattern, k, m, 0.0).expect("K is positive definite");
+        let spec = Run { count, extra: 0, probe: None, locked: &[], columns };
+        lanczos_run(&sh, sigma, &mut lu, false, &spec).expect("Lanczos converges")
+    }
+
+    #[test]
+    fn thick_restarted_lanczos_in_a_basis_of_30_finds_the_20_lowest_of_a_3000_inertia_chain_to_1e12() {
+        let (n, j, k, count) = (3000, 1.0, 1.0e4, 20);
+        let (pattern, kv, mv) = fixed_free_chain(n, j, k);
+        let (pairs, stats) = run(&pattern, &kv, &mv, count, Some(30));
+        // the basis never held more than 30 vectors, and it had to restart to get there
+        assert_eq!(stats.columns, 30);
+        assert!(stats.restarts >= 2, "{stats:?}");
+        let unrestarted = run(&pattern, &kv, &mv, count, Some(n)).1;
+        assert_eq!(unrestarted.restarts, 0);
+        assert!(stats.steps > unrestarted.steps, "{stats:?} against {unrestarted:?}");
+        assert_eq!(pairs.len(), count);
+        let mut values: Vec<f64> = pairs.iter().map(|p| p.value).collect();
+        values.sort_by(f64::total_cmp);
+        for (i, v) in values.iter().enumerate() {
+            let want = fixed_free_value(n, j, k, i + 1);
+            assert!((v - want).abs() <= 1e-12 * want, "mode {}: {v:e} against {want:e}", i + 1);
+        }
+        // the Ritz vectors are eigenvectors, M-orthonormal: ‖Kx − λMx‖ ≤ 1e-9·‖K‖‖x‖ and |xᵢᵀMxⱼ − δᵢⱼ| ≤ 1e-10
+        let knorm = pattern.frobenius(&kv);
+        for p in &pairs {
+            let kx = matvec(&pattern, &kv, &p.vector);
+            let mx = matvec(&pattern, &mv, &p.vector);
+            let r: f64 = kx.iter().zip(&mx).map(|(a, b)| (a - p.value * b).powi(2)).sum::<f64>().sqrt();
+            assert!(r <= 1e-9 * knorm * norm(&p.vector), "residual {r:e} at λ = {:e}", p.value);
+        }
+        for (a, pa) in pairs.iter().enumerate() {
+            let ma = matvec(&pattern, &mv, &pa.vector);
+            for (b, pb) in pairs.iter().enumerate() {
+                let g = dot(&ma, &pb.vector) - if a == b { 1.0 } else { 0.0 };
+                assert!(g.abs() <= 1e-10, "xᵀMy − δ = {g:e} for pairs {a}, {b}");
+            }
+        }
+    }
 }

@@ -224,7 +224,7 @@ fn refine(
     let opts = ModeOptions { speed: a, count: Some(count), ..ModeOptions::default() };
     let (damped, _) = damped_modes(asm, count, und, &opts)?;
     let start = damped.get(mode).ok_or_else(|| ComputeError::failed("Campbell crossing", "mode vanished"))?;
-    let lu = std::cell::RefCell::new(crate::la::SparseLuComplex::new(&asm.pattern)?);
+    let lu = std::cell::RefCell::new(crate::la::ZSolver::new(&asm.pattern)?);
     let current = std::cell::RefCell::new(crate::la::qep::QepPair {
         value: start.eigenvalue,
         vector: start.vector.clone(),

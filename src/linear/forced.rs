@@ -20,9 +20,9 @@
 //! speed node's speed [rad/s] and h the harmonic per speed-node revolution [-]; every output phasor X is
 //! Re[X·e^{ihΩt}] in the output's unit.
 
-use super::zsolve::ZSolverProto;
 use crate::assembly::{Assembly, OutputKind};
 use crate::error::ComputeError;
+use crate::la::ZSolverProto;
 use crate::model::Model;
 use faer::c64;
 use rayon::prelude::*;

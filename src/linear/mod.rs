@@ -8,7 +8,6 @@ pub mod modes;
 pub mod synthesis;
 pub mod transfer;
 pub mod tva;
-mod zsolve;
 
 pub use campbell::{Campbell, Crossing, OrderLine, campbell, default_order_lines};
 pub use forced::{

@@ -232,7 +232,7 @@ fn unit_shape(mut angles: Vec<f64>) -> Vec<f64> {
 pub(crate) fn self_consistent_polish(
     asm: &Assembly,
     opts: &ModeOptions,
-    lu: &mut crate::la::SparseLuComplex,
+    lu: &mut crate::la::ZSolver,
     start: crate::la::qep::QepPair,
 ) -> Result<Option<(crate::la::qep::QepPair, usize)>, ComputeError> {
     let mut pair = start;
@@ -262,7 +262,7 @@ pub(crate) fn self_consistent_polish(
 pub(crate) fn continue_pair(
     asm: &Assembly,
     speed: f64,
-    lu: &mut crate::la::SparseLuComplex,
+    lu: &mut crate::la::ZSolver,
     start: crate::la::qep::QepPair,
 ) -> Result<Option<crate::la::qep::QepPair>, ComputeError> {
     let opts = ModeOptions { speed, ..ModeOptions::default() };
@@ -409,7 +409,7 @@ fn damped_from_basis(
             // iteration), then verify against a full solve at the final ω.
             let lu = match &mut lu {
                 Some(lu) => lu,
-                None => lu.insert(crate::la::SparseLuComplex::new(pattern)?),
+                None => lu.insert(crate::la::ZSolver::new(pattern)?),
             };
             let fast = self_consistent_polish(asm, opts, lu, pair.clone())?;
             let verified = match &fast {

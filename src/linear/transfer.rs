@@ -2,10 +2,10 @@
 //! stiffness Z(ω) = K + iωC − ω²M + Σ k*_e(ω) per frequency, with the symbolic analysis done once and shared
 //! by the threads (frequencies run in parallel, faer sequential inside).
 
-use super::zsolve::ZSolverProto;
 use crate::assembly::{Assembly, Output};
 use crate::error::ComputeError;
 use crate::la::LANES;
+use crate::la::ZSolverProto;
 use faer::c64;
 use rayon::prelude::*;
 use std::f64::consts::PI;

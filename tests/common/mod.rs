@@ -77,3 +77,24 @@ pub fn run_guarded(mut cmd: Command, limit: std::time::Duration) -> Result<Guard
         elapsed: started.elapsed(),
     })
 }
+
+/// Every eigenvalue of λ²M + λC + K from the dense 2n × 2n companion form [[0, I], [−M⁻¹K, −M⁻¹C]]
+/// (lumped, diagonal M) [1/s].
+pub fn dense_qep_eigenvalues(asm: &torvib::assembly::Assembly) -> Vec<faer::c64> {
+    let (k, c) = asm.stiffness_damping(0.0, 0.0);
+    let p = &asm.pattern;
+    let (kd, cd, md) = (p.to_dense(&k), p.to_dense(&c), p.to_dense(asm.mass()));
+    let n = kd.nrows();
+    for jj in 0..n {
+        for i in 0..n {
+            assert!(i == jj || md[(i, jj)] == 0.0, "lumped M expected");
+        }
+    }
+    let a = faer::Mat::<f64>::from_fn(2 * n, 2 * n, |r, col| match (r < n, col < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(col - n == r)),
+        (false, true) => -kd[(r - n, col)] / md[(r - n, r - n)],
+        (false, false) => -cd[(r - n, col - n)] / md[(r - n, r - n)],
+    });
+    a.eigenvalues().unwrap_or_else(|e| panic!("{e:?}"))
+}

@@ -1,37 +1,47 @@
-//! The per-frequency solve Z(ω)·x = f of the sweeps (transfer functions, forced response): a complex-symmetric
-//! LDLᵀ when Z is symmetric (every drive train so far), checked by its backward error (an a-priori bound
-//! from the factor's growth, else the residual, after one step of iterative refinement if needed), with the
-//! pivoting
-//! sparse LU as the fallback for a non-symmetric Z, a zero pivot or a backward error above
-//! [`BACKWARD_ERROR_TOLERANCE`].
+//! The complex solve Z·x = f of the sweeps (Z(ω) of the transfer functions and the forced response) and of the
+//! damped pairs' inverse iteration (Q(λ) = λ²M + λC + K): a complex-symmetric LDLᵀ when Z is symmetric (every
+//! drive train so far), checked by its backward error (an a-priori bound from the factor's growth, else the
+//! residual, after one step of iterative refinement if needed), with the pivoting sparse LU as the fallback
+//! for a non-symmetric Z, a zero pivot or a backward error above [`BACKWARD_ERROR_TOLERANCE`].
 //!
-//! Each frequency's result depends only on that frequency's matrix, never on which thread or which earlier
-//! frequency came before, so a sweep gives the same bits for any thread count.
+//! Why the LDLᵀ first: it keeps the fill of its minimum-degree ordering, which is none on a tree. The
+//! pivoting LU orders for AᵀA, where the neighbours of a hub form a clique: a hub with 1 000 branches makes
+//! a dense 1 000 × 1 000 block (70 ms per complex factorisation at 10 000 DOFs), 10 000 branches a 1.6 GB one.
+//! Its symbolic analysis is therefore made only when a fallback first needs it.
+//!
+//! Each result depends only on its matrix, never on which thread or which earlier matrix came before, so a
+//! sweep gives the same bits for any thread count.
 
+use super::{LANES, LdltLanes, Pattern, SparseLuComplex, SymmetricLdlt};
 use crate::error::ComputeError;
-use crate::la::{LANES, LdltLanes, Pattern, SparseLuComplex, SymmetricLdlt};
 use faer::c64;
+use std::sync::Arc;
 
 /// Largest accepted backward error ‖Zx − f‖∞/(‖Z‖∞‖x‖∞ + ‖f‖∞) of the LDLᵀ solve before the LU takes over [-].
 pub const BACKWARD_ERROR_TOLERANCE: f64 = 1e-14;
 
-/// Symbolic analyses shared by the threads of one sweep.
+/// Symbolic analyses shared by the threads of one sweep: the LDLᵀ's, or the LU's when the pattern is not
+/// structurally symmetric.
 pub(crate) struct ZSolverProto {
+    pattern: Arc<Pattern>,
     ldlt: Option<SymmetricLdlt>,
-    lu: SparseLuComplex,
+    lu: Option<SparseLuComplex>,
 }
 
 impl ZSolverProto {
     /// Analyse `pattern` once.
     pub(crate) fn new(pattern: &Pattern) -> Result<Self, ComputeError> {
-        Ok(Self { ldlt: SymmetricLdlt::new(pattern)?, lu: SparseLuComplex::new(pattern)? })
+        let ldlt = SymmetricLdlt::new(pattern)?;
+        let lu = if ldlt.is_none() { Some(SparseLuComplex::new(pattern)?) } else { None };
+        Ok(Self { pattern: Arc::new(pattern.clone()), ldlt, lu })
     }
 
     /// A solver for one thread.
     pub(crate) fn solver(&self) -> ZSolver {
         ZSolver {
+            pattern: self.pattern.clone(),
             ldlt: self.ldlt.as_ref().map(SymmetricLdlt::share_symbolic),
-            lu: self.lu.share_symbolic(),
+            lu: self.lu.as_ref().map(SparseLuComplex::share_symbolic),
             b: Vec::new(),
             lanes: None,
             lane_b: Vec::new(),
@@ -39,10 +49,12 @@ impl ZSolverProto {
     }
 }
 
-/// One thread's solver (numeric storage reused between frequencies).
-pub(crate) struct ZSolver {
+/// One thread's solver (numeric storage reused between matrices).
+pub struct ZSolver {
+    pattern: Arc<Pattern>,
     ldlt: Option<SymmetricLdlt>,
-    lu: SparseLuComplex,
+    /// The fallback, analysed at its first use.
+    lu: Option<SparseLuComplex>,
     b: Vec<c64>,
     /// The interleaved factorisations of [`ZSolver::solve_lanes`], made at its first call.
     lanes: Option<LdltLanes>,
@@ -50,11 +62,16 @@ pub(crate) struct ZSolver {
 }
 
 impl ZSolver {
+    /// A solver for matrices on `pattern` (one thread's; a sweep shares its analysis through a proto).
+    pub fn new(pattern: &Pattern) -> Result<Self, ComputeError> {
+        Ok(ZSolverProto::new(pattern)?.solver())
+    }
+
     /// [`ZSolver::solve`] for [`LANES`] matrices at once: the LDLᵀ of every lane interleaved
     /// ([`LdltLanes`]), each lane's result the scalar one to the last bit; a lane that is not symmetric, meets a
     /// zero pivot or misses the backward-error tolerance is solved again by [`ZSolver::solve`], exactly as it
     /// would have been alone.
-    pub(crate) fn solve_lanes(
+    pub fn solve_lanes(
         &mut self,
         z: &[&[c64]; LANES],
         x: &mut [&mut [c64]; LANES],
@@ -81,7 +98,8 @@ impl ZSolver {
     }
 
     /// Overwrite `x` (holding f on entry) with the solution of Z·x = f for the values `z` on the pattern.
-    pub(crate) fn solve(&mut self, z: &[c64], x: &mut [c64]) -> Result<(), ComputeError> {
+    /// Fails when the pivoting LU finds Z singular or its solution is not finite.
+    pub fn solve(&mut self, z: &[c64], x: &mut [c64]) -> Result<(), ComputeError> {
         if let Some(l) = self.ldlt.as_mut().filter(|l| l.is_symmetric(z))
             && l.factor(z).is_ok()
         {
@@ -96,7 +114,11 @@ impl ZSolver {
                 _ => x.copy_from_slice(&self.b),
             }
         }
-        self.lu.factor(z)?;
-        self.lu.solve_in_place(x)
+        let lu = match &mut self.lu {
+            Some(lu) => lu,
+            None => self.lu.insert(SparseLuComplex::new(&self.pattern)?),
+        };
+        lu.factor(z)?;
+        lu.solve_in_place(x)
     }
 }
