@@ -3,6 +3,7 @@
 #
 #   peers/scale/run.sh                  # sizes 1000 10000 100000, median of 3 runs each
 #   SIZES="1000 10000" RUNS=5 peers/scale/run.sh
+#   SIZES= BRANCHED=tree peers/scale/run.sh                              # the branched model only, no chain
 #   BRANCHED="tree gearbox" BSIZES="1000 10000 100000" peers/scale/run.sh   # also the branched and geared models
 #
 # Every figure is a whole process under /usr/bin/time (wall time, peak resident memory):
@@ -18,7 +19,8 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 exe=${TORVIB:-$root/target/release/torvib}
-sizes=${SIZES:-"1000 10000 100000"}
+sizes=${SIZES-"1000 10000 100000"}
+bsizes=${BSIZES:-"1000 10000 100000"}
 runs=${RUNS:-3}
 out=${OUT:-/tmp/torvib-scale.csv}
 [ -x "$exe" ] || { echo "build first: cargo build --release -j 1" >&2; exit 2; }
@@ -64,7 +66,7 @@ echo "(median of $runs runs for the modes columns, one run for FRF and Campbell;
 if [ -n "${BRANCHED:-}" ]; then
     printf '\n| model | N | torvib modes 30+30 | scipy eigsh + eigs | agreement |\n|---|---|---|---|---|\n'
     for kind in $BRANCHED; do
-        for n in ${BSIZES:-"1000 10000 100000"}; do
+        for n in $bsizes; do
             model=/tmp/torvib-scale-$kind-$n.toml
             python3 "$here/gen_branched.py" "$kind" "$n" "$model"
             "$exe" modes "$model" --count 30 --json > /tmp/torvib-scale-$kind-$n.json

@@ -28,6 +28,18 @@ fn abs1(z: c64) -> f64 {
     z.re.abs() + z.im.abs()
 }
 
+/// 1/d = d̄/|d|², or `None` when that is not a finite non-zero number (a zero, non-finite or, at |d| beyond
+/// 1e154 or below 1e-154, unrepresentable pivot: the caller then takes the pivoting LU).
+///
+/// Why: the factorisation divides every entry of a column of L by its pivot and the solve every unknown;
+/// one real division per pivot and multiplications instead cost a quarter of the divisions (a sweep's
+/// factorisation and solve of a chain are chains of dependent operations, whose divisions were their slowest).
+fn inverse(d: c64) -> Option<c64> {
+    let s = 1.0 / d.norm_sqr();
+    let inv = c64::new(d.re * s, -d.im * s);
+    (s.is_finite() && s > 0.0 && inv.re.is_finite() && inv.im.is_finite()).then_some(inv)
+}
+
 /// Symbolic analysis shared by the threads: ordering, the structure of L and of each step of the factorisation.
 #[derive(Debug)]
 struct Symbolic {
@@ -38,8 +50,9 @@ struct Symbolic {
     perm_inv: Vec<usize>,
     /// Column pointers of the strictly lower factor L (length n + 1).
     l_ptr: Vec<usize>,
-    /// `transpose[p]`: the position of entry (j, i) for the entry (i, j) at position p.
-    transpose: Vec<usize>,
+    /// The positions (p, q) of each pair of mirrored off-diagonal entries (i, j) and (j, i), p < q: what the
+    /// symmetry check compares (half the entries, none of the diagonal).
+    mirror: Vec<(usize, usize)>,
     /// Row indices of L, column by column (fixed by the pattern).
     l_idx: Vec<usize>,
     /// Per pivot k, `a_ptr[k]..a_ptr[k + 1]` indexes `(a_pos, a_row)`: the values of the upper part of
@@ -62,6 +75,8 @@ pub struct SymmetricLdlt {
     symbolic: std::sync::Arc<Symbolic>,
     l_val: Vec<c64>,
     d: Vec<c64>,
+    /// 1/d of each pivot ([`inverse`]).
+    d_inv: Vec<c64>,
     y: Vec<c64>,
     work: Vec<c64>,
     residual: Vec<c64>,
@@ -83,11 +98,12 @@ impl SymmetricLdlt {
     pub fn new(pattern: &Pattern) -> Result<Option<Self>, ComputeError> {
         let n = pattern.n();
         let (cp, ri) = (pattern.col_ptr(), pattern.row_idx());
-        let mut transpose = vec![0; pattern.nnz()];
+        let mut mirror = Vec::with_capacity(pattern.nnz().saturating_sub(n) / 2);
         for j in 0..n {
             for p in cp[j]..cp[j + 1] {
                 match pattern.position(j, ri[p]) {
-                    Some(q) => transpose[p] = q,
+                    Some(q) if p < q => mirror.push((p, q)),
+                    Some(_) => {}
                     None => return Ok(None),
                 }
             }
@@ -172,7 +188,7 @@ impl SymmetricLdlt {
             perm,
             perm_inv,
             l_ptr,
-            transpose,
+            mirror,
             l_idx,
             a_ptr,
             a_pos,
@@ -191,6 +207,7 @@ impl SymmetricLdlt {
             pattern: pattern.clone(),
             l_val: vec![c64::new(0.0, 0.0); nnz_l],
             d: vec![c64::new(0.0, 0.0); n],
+            d_inv: vec![c64::new(0.0, 0.0); n],
             y: vec![c64::new(0.0, 0.0); n],
             work: vec![c64::new(0.0, 0.0); n],
             residual: vec![c64::new(0.0, 0.0); n],
@@ -211,11 +228,12 @@ impl SymmetricLdlt {
 
     /// Whether `values` on the pattern are exactly symmetric (Z = Zᵀ).
     pub fn is_symmetric(&self, values: &[c64]) -> bool {
-        self.symbolic.transpose.iter().enumerate().all(|(p, &q)| values[p] == values[q])
+        self.symbolic.mirror.iter().all(|&(p, q)| values[p] == values[q])
     }
 
     /// Numeric factorisation Z = P·L·D·Lᵀ·Pᵀ of the symmetric matrix with `values` on the pattern. Fails on a
-    /// zero or non-finite pivot (the caller then uses the pivoting LU).
+    /// zero, non-finite or unrepresentably small or large pivot ([`inverse`]; the caller then uses the pivoting
+    /// LU).
     pub fn factor(&mut self, values: &[c64]) -> Result<(), ComputeError> {
         self.factored = false;
         let s = &*self.symbolic;
@@ -244,20 +262,21 @@ impl SymmetricLdlt {
                     let r = s.l_idx[p];
                     self.y[r] -= self.l_val[p] * yi;
                 }
-                let lki = yi / self.d[i];
+                let lki = yi * self.d_inv[i];
                 dk -= lki * yi;
                 grow += lki.norm_sqr() * abs1(self.d[i]);
                 self.l_val[pos] = lki;
             }
-            if dk == zero || !(dk.re.is_finite() && dk.im.is_finite()) {
+            let Some(inv) = inverse(dk) else {
                 // the work row must start at zero for the next factorisation
                 self.y.iter_mut().for_each(|v| *v = zero);
                 return Err(ComputeError::Singular {
                     context: "sparse LDLᵀ".into(),
                     detail: format!("pivot {k} is {dk}"),
                 });
-            }
+            };
             self.d[k] = dk;
+            self.d_inv[k] = inv;
             growth = growth.max(grow + abs1(dk));
         }
         // |Z − L·D·Lᵀ| ≤ γ·|L|·|D|·|L|ᵀ (Higham, Accuracy and Stability, Thm 9.3, for any LDLᵀ without
@@ -305,7 +324,7 @@ impl SymmetricLdlt {
             }
         }
         for j in 0..s.n {
-            x[j] /= self.d[j];
+            x[j] *= self.d_inv[j];
         }
         for j in (0..s.n).rev() {
             let mut xj = x[j];

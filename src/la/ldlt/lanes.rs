@@ -8,7 +8,7 @@
 //! the scalar code's order, so each lane's factors, solution and backward error are the scalar ones to the
 //! last bit (a test).
 
-use super::{Symbolic, SymmetricLdlt, abs1};
+use super::{Symbolic, SymmetricLdlt, abs1, inverse};
 use crate::la::Pattern;
 use faer::c64;
 
@@ -26,6 +26,7 @@ pub struct LdltLanes {
     symbolic: std::sync::Arc<Symbolic>,
     l_val: Vec<Lane>,
     d: Vec<Lane>,
+    d_inv: Vec<Lane>,
     y: Vec<Lane>,
     work: Vec<Lane>,
     residual: Vec<Lane>,
@@ -44,6 +45,7 @@ impl LdltLanes {
             pattern: scalar.pattern.clone(),
             l_val: vec![[ZERO; LANES]; nnz_l],
             d: vec![[ZERO; LANES]; n],
+            d_inv: vec![[ZERO; LANES]; n],
             y: vec![[ZERO; LANES]; n],
             work: vec![[ZERO; LANES]; n],
             residual: vec![[ZERO; LANES]; n],
@@ -88,15 +90,19 @@ impl LdltLanes {
                     }
                 }
                 for l in 0..LANES {
-                    let lki = yi[l] / self.d[i][l];
+                    let lki = yi[l] * self.d_inv[i][l];
                     dk[l] -= lki * yi[l];
                     grow[l] += lki.norm_sqr() * abs1(self.d[i][l]);
                     self.l_val[pos][l] = lki;
                 }
             }
             for l in 0..LANES {
-                if dk[l] == ZERO || !(dk[l].re.is_finite() && dk[l].im.is_finite()) {
-                    ok[l] = false;
+                match inverse(dk[l]) {
+                    Some(inv) => self.d_inv[k][l] = inv,
+                    None => {
+                        ok[l] = false;
+                        self.d_inv[k][l] = ZERO;
+                    }
                 }
                 growth[l] = growth[l].max(grow[l] + abs1(dk[l]));
             }
@@ -143,7 +149,7 @@ impl LdltLanes {
         }
         for j in 0..s.n {
             for l in 0..LANES {
-                x[j][l] /= self.d[j][l];
+                x[j][l] *= self.d_inv[j][l];
             }
         }
         for j in (0..s.n).rev() {
