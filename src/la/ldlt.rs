@@ -232,8 +232,8 @@ impl SymmetricLdlt {
     }
 
     /// Numeric factorisation Z = P·L·D·Lᵀ·Pᵀ of the symmetric matrix with `values` on the pattern. Fails on a
-    /// zero, non-finite or unrepresentably small or large pivot (|d| beyond 1e154 or below 1e-154; the caller then uses the pivoting
-    /// LU).
+    /// zero, non-finite or unrepresentably small or large pivot (|d| beyond 1e154 or below 1e-154; the caller
+    /// then uses the pivoting LU).
     pub fn factor(&mut self, values: &[c64]) -> Result<(), ComputeError> {
         self.factored = false;
         let s = &*self.symbolic;
