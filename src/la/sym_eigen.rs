@@ -1081,7 +1081,7 @@ fn restart_columns(wanted: usize) -> usize {
 /// Ritz vectors kept at a thick restart of a basis of `columns` for `wanted` [-]: the wanted ones and half of
 /// the rest (the next Ritz vectors hold what the wanted ones still miss).
 fn kept_at_restart(wanted: usize, columns: usize) -> usize {
-    wanted + (columns - wanted) / 2
+    wanted + columns.saturating_sub(wanted) / 2
 }
 
 /// Most thick restarts of one Lanczos run [-]: each adds at least 20 new directions; a run that needs more
@@ -1150,7 +1150,7 @@ fn lanczos_run(
     let columns = probe.or(run.columns).unwrap_or_else(|| restart_columns(wanted)).min(room);
     // the Lanczos vectors, column-major n × steps: the reorthogonalisation and the Ritz vectors are then
     // matrix–vector and matrix–matrix products (vectorised), not loops of dot products
-    let mut basis = Basis::new(n, locked.len() + columns);
+    let mut basis = Basis::new(n);
     for p in locked {
         basis.lock(&p.vector);
     }
@@ -1205,8 +1205,7 @@ fn lanczos_run(
             let mut order: Vec<usize> = (0..steps).collect();
             order.sort_by(|&x, &y| theta[y].total_cmp(&theta[x]));
             let first = &order[..count.min(steps)];
-            let estimate = |i: usize| bnorm * s[(steps - 1, i)].abs() / theta[i].abs();
-            let converged = first.iter().all(|&i| estimate(i) <= tol);
+            let converged = first.iter().all(|&i| bnorm * s[(steps - 1, i)].abs() <= tol * theta[i].abs());
             // the basis spans all the room (exact), or a probe has taken its steps
             let last = steps == room || (full && probe.is_some());
             if (converged && first.len() == count) || last {
@@ -1241,7 +1240,8 @@ fn lanczos_run(
             }
             if full {
                 if cycles == MAX_CYCLES {
-                    let worst = first.iter().map(|&i| estimate(i)).fold(0.0f64, f64::max);
+                    let worst =
+                        first.iter().map(|&i| bnorm * s[(steps - 1, i)].abs() / theta[i].abs()).fold(0.0, f64::max);
                     return Err(ComputeError::failed(
                         "undamped modes: Lanczos",
                         format!(
@@ -1287,7 +1287,7 @@ fn lanczos_run(
 
 /// The matrix Lanczos projects onto its basis, BᵀM(K + σM)⁻¹MB: the Ritz values `theta` of the vectors kept at
 /// the last thick restart on the diagonal, bordered by their couplings `arrow` to the first vector after it,
-/// then the tridiagonal part (`alpha` on the diagonal, `beta` beside it) [rad⁻²·s²].
+/// then the tridiagonal part (`alpha` on the diagonal, `beta` beside it): values μ = 1/(λ + σ) [s²/rad²].
 #[derive(Default)]
 struct Projected {
     theta: Vec<f64>,
@@ -1297,7 +1297,7 @@ struct Projected {
 }
 
 impl Projected {
-    /// The largest |entry| on the diagonal, the scale for a breakdown [rad⁻²·s²].
+    /// The largest |entry| on the diagonal, the scale for a breakdown [s²/rad²].
     fn scale(&self) -> f64 {
         self.theta.iter().chain(&self.alpha).fold(0.0f64, |s, x| s.max(x.abs()))
     }
@@ -1391,9 +1391,10 @@ struct Basis {
 }
 
 impl Basis {
-    /// An empty basis with room for `columns` vectors (reserved once: the basis never grows past it).
-    fn new(n: usize, columns: usize) -> Self {
-        Basis { n, lead: 0, steps: 0, b: Vec::with_capacity(n * columns) }
+    /// An empty basis. Its storage grows with the steps (not reserved for the most columns up front: a run that
+    /// converges early, or 1 000 wanted modes at 10⁶ DOFs, should not ask for gigabytes it never uses).
+    fn new(n: usize) -> Self {
+        Basis { n, lead: 0, steps: 0, b: Vec::new() }
     }
 
     /// A locked vector (M-orthonormal to the others), before the first Lanczos vector.
