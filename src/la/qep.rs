@@ -19,7 +19,7 @@
 //! References: Tisseur & Meerbergen (2001), "The quadratic eigenvalue problem", SIAM Review 43;
 //! Ruhe (1973), "Algorithms for the nonlinear eigenvalue problem", SIAM J. Numer. Anal. 10.
 
-use super::{Pattern, SparseLuReal, ZSolver, dense};
+use super::{Pattern, SparseLdltReal, SparseLuReal, ZSolver, dense};
 use crate::error::ComputeError;
 use faer::prelude::*;
 use faer::{Mat, c64};
@@ -66,7 +66,7 @@ impl Qep<'_> {
         let mut polished = Vec::with_capacity(out.len());
         for (l, x, z) in out {
             if z {
-                let x = self.polish_zero(&mut lu, sigma, x);
+                let x = self.polish_zero(sigma, x);
                 let residual = self.residual(l, &x);
                 polished.push(QepPair { value: l, vector: x, residual });
             } else {
@@ -78,7 +78,8 @@ impl Qep<'_> {
 
     /// [`Qep::nearest`] by the projection onto the undamped modes `start` ([`Qep::nearest_projected`]), the
     /// Arnoldi route when that does not settle. Only pairs whose residual exceeds [`POLISH_ABOVE`] are
-    /// polished (a complex factorisation of Q(λ) per step, [`ZSolver`]); the others keep the projection's pair and its residual.
+    /// polished (a complex factorisation of Q(λ) per step, [`ZSolver`]); the others keep the projection's pair
+    /// and its residual.
     pub fn nearest_from(
         &self,
         sigma: f64,
@@ -97,17 +98,17 @@ impl Qep<'_> {
                 out.push(p);
                 continue;
             }
+            if p.value.norm() == 0.0 {
+                let x = self.polish_zero(sigma, p.vector);
+                let residual = self.residual(p.value, &x);
+                out.push(QepPair { value: p.value, vector: x, residual });
+                continue;
+            }
             let lu = match &mut lu {
                 Some(lu) => lu,
                 None => lu.insert(ZSolver::new(self.pattern)?),
             };
-            if p.value.norm() == 0.0 {
-                let x = self.polish_zero(lu, sigma, p.vector);
-                let residual = self.residual(p.value, &x);
-                out.push(QepPair { value: p.value, vector: x, residual });
-            } else {
-                out.push(self.polish(lu, p.value, p.vector)?);
-            }
+            out.push(self.polish(lu, p.value, p.vector)?);
         }
         Ok(out)
     }
@@ -118,24 +119,32 @@ impl Qep<'_> {
     /// stiff shaft sits at the residual tolerance; Q(λ) is not usable at λ = 0 (K is singular). K + τM keeps
     /// the rigid-body direction and damps every flexible one by τ/(ω_j² + τ) ≤ 10⁻³/(1/16) per step (σ is a
     /// quarter of the first flexible frequency). A failed factorisation keeps the vector as it came.
-    fn polish_zero(&self, lu: &mut ZSolver, sigma: f64, x: Vec<c64>) -> Vec<c64> {
+    fn polish_zero(&self, sigma: f64, x: Vec<c64>) -> Vec<c64> {
         let normalise = |x: Vec<c64>| {
             let nx = normc(&x);
             x.into_iter().map(|v| v / nx).collect::<Vec<c64>>()
         };
+        // K + τM is real and positive definite: one real LDLᵀ (no fill on a tree), the real and imaginary
+        // parts solved apart
         let tau = 1e-3 * sigma * sigma;
-        let values: Vec<c64> = self.k.iter().zip(self.m).map(|(k, m)| c64::new(k + tau * m, 0.0)).collect();
-        let mass: Vec<c64> = self.m.iter().map(|&v| c64::new(v, 0.0)).collect();
+        let values: Vec<f64> = self.k.iter().zip(self.m).map(|(k, m)| k + tau * m).collect();
+        let factored = SparseLdltReal::new(self.pattern).and_then(|mut l| l.factor(&values).map(|()| l));
+        let Ok(mut ldlt) = factored else {
+            return normalise(x);
+        };
+        let n = x.len();
         let mut best = normalise(x);
         let mut best_residual = self.residual(c64::new(0.0, 0.0), &best);
         let mut current = best.clone();
         for _ in 0..4 {
-            let mut z = vec![c64::new(0.0, 0.0); current.len()];
-            self.pattern.mul_add(&mass, &current, &mut z);
-            if lu.solve(&values, &mut z).is_err() {
+            let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+            let (cr, ci): (Vec<f64>, Vec<f64>) = current.iter().map(|v| (v.re, v.im)).unzip();
+            self.pattern.mul_add(self.m, &cr, &mut re);
+            self.pattern.mul_add(self.m, &ci, &mut im);
+            if ldlt.solve_in_place(&mut re).is_err() || ldlt.solve_in_place(&mut im).is_err() {
                 break;
             }
-            current = normalise(z);
+            current = normalise(re.into_iter().zip(im).map(|(a, b)| c64::new(a, b)).collect());
             let r = self.residual(c64::new(0.0, 0.0), &current);
             if r < best_residual {
                 best_residual = r;
