@@ -17,7 +17,7 @@ pub use outputs::{Output, OutputKind, TorqueLaw};
 
 use crate::element::Element;
 use crate::error::InputError;
-use crate::la::Pattern;
+use crate::la::{LANES, Lane, Pattern};
 use crate::model::{ElementKind, End, Model};
 use faer::c64;
 use std::sync::Arc;
@@ -491,6 +491,29 @@ impl DynamicStiffness {
         for (p, o) in out.iter_mut().enumerate() {
             *o = c64::new(self.k[p] - w2 * self.m[p], omega * self.c[p]);
         }
+        self.dependent_entries(omega, |p, z| out[p] += z);
+    }
+
+    /// [`DynamicStiffness::fill`] at [`LANES`] frequencies `omega` [rad/s] into the lanes of `out` (length nnz):
+    /// each lane the same bits as `fill` at its frequency.
+    pub fn fill_lanes(&self, omega: &[f64; LANES], out: &mut [Lane]) {
+        let w2: [f64; LANES] = std::array::from_fn(|l| omega[l] * omega[l]);
+        for (p, o) in out.iter_mut().enumerate() {
+            for l in 0..LANES {
+                o.re[l] = self.k[p] - w2[l] * self.m[p];
+                o.im[l] = omega[l] * self.c[p];
+            }
+        }
+        for (l, &w) in omega.iter().enumerate() {
+            self.dependent_entries(w, |p, z| {
+                out[p].re[l] += z.re;
+                out[p].im[l] += z.im;
+            });
+        }
+    }
+
+    /// The frequency-dependent elements' terms of Z(ω), entry by entry: `add(position, value)`.
+    fn dependent_entries(&self, omega: f64, mut add: impl FnMut(usize, c64)) {
         for dep in &self.dependents {
             // a lumped frequency-dependent element gives its complex stiffness; otherwise K + iωC − ω²M of its stamp
             let z = dep.element.complex_stiffness(omega);
@@ -503,7 +526,7 @@ impl DynamicStiffness {
                     }
                     (None, None) => unreachable!("one of the two is set"),
                 };
-                out[p] += zab * f;
+                add(p, zab * f);
             }
         }
     }

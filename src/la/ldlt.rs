@@ -19,7 +19,7 @@ use faer::sparse::linalg::amd;
 
 mod lanes;
 
-pub use lanes::{LANES, LdltLanes};
+pub use lanes::{LANES, Lane, LdltLanes};
 
 const NONE: usize = usize::MAX;
 
@@ -40,6 +40,20 @@ fn inverse(d: c64) -> Option<c64> {
     (s.is_finite() && s > 0.0 && inv.re.is_finite() && inv.im.is_finite()).then_some(inv)
 }
 
+/// The a-priori bound of the backward error of a factorisation and solve whose rows of L have at most `row_max`
+/// entries, with growth max_k (|L|·|D|·|L|ᵀ)_kk = `growth` for a matrix of ‖Z‖∞ = `norm` [-] (∞ when not
+/// finite).
+///
+/// |Z − L·D·Lᵀ| ≤ γ·|L|·|D|·|L|ᵀ (Higham, *Accuracy and Stability of Numerical Algorithms*, Thm 9.3, for any
+/// LDLᵀ without pivoting), and each entry of |L|·|D|·|L|ᵀ is at most √(g_k·g_j) ≤ max g by Cauchy–Schwarz; the
+/// triangular solves add errors of the same form. γ = c·w·ε with w the longest row of the factor and a factor 8
+/// for complex arithmetic and the solves, times the row length of the filled matrix.
+fn growth_bound(s: &Symbolic, row_max: usize, growth: f64, norm: f64) -> f64 {
+    let w = (row_max + 2) as f64;
+    let bound = 8.0 * w * (w + s.col_max as f64) * f64::EPSILON * growth / norm;
+    if bound.is_finite() { bound } else { f64::INFINITY }
+}
+
 /// Symbolic analysis shared by the threads: ordering, the structure of L and of each step of the factorisation.
 #[derive(Debug)]
 struct Symbolic {
@@ -50,6 +64,8 @@ struct Symbolic {
     perm_inv: Vec<usize>,
     /// Column pointers of the strictly lower factor L (length n + 1).
     l_ptr: Vec<usize>,
+    /// The longest column of L [-].
+    col_max: usize,
     /// The positions (p, q) of each pair of mirrored off-diagonal entries (i, j) and (j, i), p < q: what the
     /// symmetry check compares (half the entries, none of the diagonal).
     mirror: Vec<(usize, usize)>,
@@ -187,6 +203,7 @@ impl SymmetricLdlt {
             n,
             perm,
             perm_inv,
+            col_max: lnz.iter().copied().max().unwrap_or(0),
             l_ptr,
             mirror,
             l_idx,
@@ -279,14 +296,7 @@ impl SymmetricLdlt {
             self.d_inv[k] = inv;
             growth = growth.max(grow + abs1(dk));
         }
-        // |Z − L·D·Lᵀ| ≤ γ·|L|·|D|·|L|ᵀ (Higham, Accuracy and Stability, Thm 9.3, for any LDLᵀ without
-        // pivoting), and each entry of |L|·|D|·|L|ᵀ is at most √(g_k·g_j) ≤ max g by Cauchy–Schwarz; the
-        // triangular solves add errors of the same form. γ = c·w·ε with w the longest row of the factor and a
-        // factor 8 for complex arithmetic and the solves, times the row length of the filled matrix.
-        let w = (row_max + 2) as f64;
-        let col_max = (0..s.n).map(|j| s.l_ptr[j + 1] - s.l_ptr[j]).max().unwrap_or(0) as f64;
-        let bound = 8.0 * w * (w + col_max) * f64::EPSILON * growth / self.norm;
-        self.bound = if bound.is_finite() { bound } else { f64::INFINITY };
+        self.bound = growth_bound(s, row_max, growth, self.norm);
         (self.growth, self.row_max) = (growth, row_max);
         self.factored = true;
         Ok(())

@@ -7,7 +7,7 @@ mod sparse_ldlt;
 mod sparse_lu;
 mod zsolve;
 
-pub use ldlt::{LANES, LdltLanes, SymmetricLdlt};
+pub use ldlt::{LANES, Lane, LdltLanes, SymmetricLdlt};
 pub use pattern::Pattern;
 pub use sparse_ldlt::SparseLdltReal;
 pub use sparse_lu::{SparseLuComplex, SparseLuReal};

@@ -12,7 +12,7 @@
 //! Each result depends only on its matrix, never on which thread or which earlier matrix came before, so a
 //! sweep gives the same bits for any thread count.
 
-use super::{LANES, LdltLanes, Pattern, SparseLuComplex, SymmetricLdlt};
+use super::{LANES, Lane, LdltLanes, Pattern, SparseLuComplex, SymmetricLdlt};
 use crate::error::ComputeError;
 use faer::c64;
 use std::sync::Arc;
@@ -44,7 +44,7 @@ impl ZSolverProto {
             lu: self.lu.as_ref().map(SparseLuComplex::share_symbolic),
             b: Vec::new(),
             lanes: None,
-            lane_b: Vec::new(),
+            lane_z: Vec::new(),
         }
     }
 }
@@ -58,7 +58,8 @@ pub struct ZSolver {
     b: Vec<c64>,
     /// The interleaved factorisations of [`ZSolver::solve_lanes`], made at its first call.
     lanes: Option<LdltLanes>,
-    lane_b: Vec<Vec<c64>>,
+    /// One lane's values, for a lane that the scalar path solves again.
+    lane_z: Vec<c64>,
 }
 
 impl ZSolver {
@@ -67,34 +68,32 @@ impl ZSolver {
         Ok(ZSolverProto::new(pattern)?.solver())
     }
 
-    /// [`ZSolver::solve`] for [`LANES`] matrices at once: the LDLᵀ of every lane interleaved
-    /// ([`LdltLanes`]), each lane's result the scalar one to the last bit; a lane that is not symmetric, meets a
-    /// zero pivot or misses the backward-error tolerance is solved again by [`ZSolver::solve`], exactly as it
-    /// would have been alone.
-    pub fn solve_lanes(
-        &mut self,
-        z: &[&[c64]; LANES],
-        x: &mut [&mut [c64]; LANES],
-    ) -> [Result<(), ComputeError>; LANES] {
-        let symmetric = self.ldlt.as_ref().is_some_and(|l| z.iter().all(|zl| l.is_symmetric(zl)));
+    /// [`ZSolver::solve`] for [`LANES`] matrices at once, lane `l` of `z` holding the values of the l-th: the
+    /// LDLᵀ of every lane interleaved ([`LdltLanes`]), each lane's result the scalar one to the last bit; a lane
+    /// that is not symmetric, meets a zero pivot or misses the backward-error tolerance is solved again by
+    /// [`ZSolver::solve`], exactly as it would have been alone.
+    pub fn solve_lanes(&mut self, z: &[Lane], x: &mut [&mut [c64]; LANES]) -> [Result<(), ComputeError>; LANES] {
         let mut done = [false; LANES];
-        if symmetric && let Some(l) = self.ldlt.as_ref() {
+        if let Some(l) = self.ldlt.as_ref() {
             let lanes = self.lanes.get_or_insert_with(|| LdltLanes::new(l));
-            self.lane_b.resize(LANES, Vec::new());
-            for (saved, xl) in self.lane_b.iter_mut().zip(x.iter()) {
-                saved.clear();
-                saved.extend_from_slice(xl);
-            }
-            let ok = lanes.factor(z);
-            let be = lanes.solve_checked(z, x, BACKWARD_ERROR_TOLERANCE);
-            for l in 0..LANES {
-                done[l] = ok[l] && be[l] <= BACKWARD_ERROR_TOLERANCE;
-                if !done[l] {
-                    x[l].copy_from_slice(&self.lane_b[l]);
-                }
+            if lanes.symmetric(z).iter().all(|&s| s) {
+                let ok = lanes.factor(z);
+                let be = lanes.solve_checked(z, x, BACKWARD_ERROR_TOLERANCE, BACKWARD_ERROR_TOLERANCE);
+                done = std::array::from_fn(|l| ok[l] && be[l] <= BACKWARD_ERROR_TOLERANCE);
             }
         }
-        std::array::from_fn(|l| if done[l] { Ok(()) } else { self.solve(z[l], x[l]) })
+        std::array::from_fn(|l| {
+            if done[l] {
+                return Ok(());
+            }
+            // the lane alone (its x still holds f)
+            let mut one = std::mem::take(&mut self.lane_z);
+            one.clear();
+            one.extend(z.iter().map(|v| v.get(l)));
+            let r = self.solve(&one, x[l]);
+            self.lane_z = one;
+            r
+        })
     }
 
     /// Overwrite `x` (holding f on entry) with the solution of Z·x = f for the values `z` on the pattern.

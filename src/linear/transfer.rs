@@ -4,8 +4,8 @@
 
 use crate::assembly::{Assembly, Output};
 use crate::error::ComputeError;
-use crate::la::LANES;
 use crate::la::ZSolverProto;
+use crate::la::{LANES, Lane};
 use faer::c64;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -73,23 +73,24 @@ pub fn transfer(
         .par_chunks(chunk)
         .map(|fs| -> Result<Vec<Vec<c64>>, ComputeError> {
             let mut solver = proto.solver();
-            let mut z = vec![vec![c64::new(0.0, 0.0); nnz]; LANES];
+            let mut zl = vec![Lane::ZERO; nnz];
+            let mut z = vec![c64::new(0.0, 0.0); nnz];
             let mut x = vec![vec![c64::new(0.0, 0.0); n]; LANES];
             let mut out = Vec::with_capacity(fs.len());
             // LANES frequencies at a time, interleaved in one factorisation pass (the same bits as one by one)
             let mut groups = fs.chunks_exact(LANES);
             for g in groups.by_ref() {
-                for ((&f, zl), xl) in g.iter().zip(z.iter_mut()).zip(x.iter_mut()) {
-                    zbase.fill(2.0 * PI * f, zl);
+                let omega: [f64; LANES] = std::array::from_fn(|l| 2.0 * PI * g[l]);
+                zbase.fill_lanes(&omega, &mut zl);
+                for xl in x.iter_mut() {
                     for (xi, bi) in xl.iter_mut().zip(&force) {
                         *xi = c64::new(*bi, 0.0);
                     }
                 }
-                let zs: [&[c64]; LANES] = std::array::from_fn(|l| z[l].as_slice());
                 let mut it = x.iter_mut();
                 let mut xs: [&mut [c64]; LANES] =
                     std::array::from_fn(|_| it.next().map(|v| v.as_mut_slice()).unwrap_or_default());
-                let results = solver.solve_lanes(&zs, &mut xs);
+                let results = solver.solve_lanes(&zl, &mut xs);
                 for ((&f, r), xl) in g.iter().zip(results).zip(xs.iter()) {
                     r.map_err(|e| at_frequency(e, f))?;
                     out.push(outputs.iter().map(|o| o.value(2.0 * PI * f, xl)).collect());
@@ -97,11 +98,11 @@ pub fn transfer(
             }
             for &f in groups.remainder() {
                 let w = 2.0 * PI * f;
-                zbase.fill(w, &mut z[0]);
+                zbase.fill(w, &mut z);
                 for (xi, bi) in x[0].iter_mut().zip(&force) {
                     *xi = c64::new(*bi, 0.0);
                 }
-                solver.solve(&z[0], &mut x[0]).map_err(|e| at_frequency(e, f))?;
+                solver.solve(&z, &mut x[0]).map_err(|e| at_frequency(e, f))?;
                 out.push(outputs.iter().map(|o| o.value(w, &x[0])).collect());
             }
             Ok(out)
