@@ -1124,6 +1124,13 @@ struct RunStats {
 /// tridiagonal part; the residual estimate β·|s_last,i| holds as before. A run that converges before the
 /// first restart is plain Lanczos (the same arithmetic). Every vector is reorthogonalised against the whole
 /// basis, as in ARPACK's restarted Lanczos: with the basis bounded, that costs O(n·columns) per step.
+///
+/// Why not partial reorthogonalisation: Simon's ω recurrence (Math. Comp. 42 (1984)) was built into this loop
+/// and measured on the 20 lowest modes of a 3 000-inertia chain (50 steps). Shift-invert converges fast, so
+/// ‖T‖/β is large and the estimated loss of orthogonality grows by that factor per step: at Simon's threshold
+/// √ε, 28 of the 50 steps still reorthogonalised and the Ritz vectors came out M-orthonormal only to 2e-10
+/// (the damped modes are projected on them); at ε^(3/4), 49 of 50. The reorthogonalisation is 6 % of
+/// `modes` on the 100 000 chain, so the saving would have been about 3 % for a loss of orthonormality.
 fn lanczos_run(
     sh: &Shifted<'_>,
     sigma: f64,
