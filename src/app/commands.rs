@@ -229,6 +229,9 @@ fn modes(
     let names: Vec<String> = model.nodes.iter().map(|n| n.name.clone()).collect();
     let draw =
         || plot::mode_shapes_along_svg(Some(&asm), &m, &names, 6, &format!("Undamped mode shapes — {}", model.name));
+    // the tables print no shapes: the document that is checked for non-finite numbers (and not printed) then
+    // leaves them out too (on the 10⁶-inertia chain its 3·10⁷ magnitudes and phases took 8 s)
+    let shapes = if out.json { shapes } else { rl::Shapes::None };
     finish(out, text, rl::modes_json_with(&asm, &m, shapes), Some(&u), Some(&draw), 0)
 }
 
