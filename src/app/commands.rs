@@ -117,7 +117,12 @@ fn count_arg(count: Option<usize>) -> Result<Option<usize>, Error> {
 
 /// Refuse a result with a NaN or an infinity in it, naming the field: no such number is printed or written.
 fn no_non_finite<T: serde::Serialize>(doc: &T) -> Result<(), Error> {
-    match crate::report::finite::first_non_finite(doc) {
+    non_finite_at(crate::report::finite::first_non_finite(doc))
+}
+
+/// The error for a non-finite number at `path` of a document, if there is one.
+fn non_finite_at(path: Option<String>) -> Result<(), Error> {
+    match path {
         None => Ok(()),
         Some(path) => Err(crate::error::ComputeError::failed(
             "output",
@@ -158,9 +163,24 @@ fn finish_check<T: serde::Serialize>(
     svg: Option<&dyn Fn() -> plot::PlotResult>,
     exit: i32,
     done: Option<String>,
-    mut files: Staged,
+    files: Staged,
 ) -> Result<Outcome, Error> {
     no_non_finite(&doc)?;
+    emit(out, text, doc, csv, svg, exit, done, files)
+}
+
+/// [`finish_check`] for a document already checked for non-finite numbers.
+#[allow(clippy::too_many_arguments)]
+fn emit<T: serde::Serialize>(
+    out: &OutputArgs,
+    text: String,
+    doc: T,
+    csv: Option<&Table>,
+    svg: Option<&dyn Fn() -> plot::PlotResult>,
+    exit: i32,
+    done: Option<String>,
+    mut files: Staged,
+) -> Result<Outcome, Error> {
     if let Some((row, column)) = csv.and_then(Table::first_infinite_cell) {
         return Err(crate::error::ComputeError::failed(
             "output",
@@ -230,9 +250,11 @@ fn modes(
     let draw =
         || plot::mode_shapes_along_svg(Some(&asm), &m, &names, 6, &format!("Undamped mode shapes — {}", model.name));
     // the tables print no shapes: the document that is checked for non-finite numbers (and not printed) then
-    // leaves them out too (on the 10⁶-inertia chain its 3·10⁷ magnitudes and phases took 8 s)
-    let shapes = if out.json { shapes } else { rl::Shapes::None };
-    finish(out, text, rl::modes_json_with(&asm, &m, shapes), Some(&u), Some(&draw), 0)
+    // leaves them out too; the JSON's shapes are checked on their numbers (on the 10⁶-inertia chain the generic
+    // walk over 3·10⁷ magnitudes and phases took 8 s)
+    let doc = rl::modes_json_with(&asm, &m, if out.json { shapes } else { rl::Shapes::None });
+    non_finite_at(doc.first_non_finite())?;
+    emit(out, text, doc, Some(&u), Some(&draw), 0, None, Staged::default())
 }
 
 /// Speeds evenly spaced, ends included [rad/s].

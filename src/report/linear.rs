@@ -82,6 +82,46 @@ fn signed(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::signed;
+    use super::{Shapes, modes_json_with};
+    use crate::assembly::Assembly;
+    use crate::linear::modes::{ModeOptions, modes};
+    use crate::report::finite::first_non_finite;
+    use faer::c64;
+
+    /// The modes document's own check finds what the generic walk finds, at the same path: a non-finite number
+    /// in an undamped shape, in a damped shape (NaN, or parts whose magnitude overflows), or outside the shapes;
+    /// and a shape that the document leaves out is not reported.
+    #[test]
+    fn the_modes_document_check_agrees_with_the_generic_walk_on_every_kind_of_non_finite_number() {
+        let asm = Assembly::new(&crate::model::reference_model());
+        let clean = modes(&asm, &ModeOptions::default()).unwrap();
+        for shapes in [Shapes::None, Shapes::Nodes, Shapes::All] {
+            assert_eq!(modes_json_with(&asm, &clean, shapes).first_non_finite(), None);
+        }
+        type Spoil = fn(&mut crate::linear::modes::Modes);
+        let cases: [(&str, Spoil); 5] = [
+            ("undamped shape", |m| m.undamped[1].shape[2] = f64::NAN),
+            ("damped shape", |m| m.damped[1].shape[2] = c64::new(0.0, f64::INFINITY)),
+            ("damped magnitude", |m| m.damped[0].shape[1] = c64::new(f64::MAX, f64::MAX)),
+            ("damped residual", |m| m.damped[2].residual = f64::NAN),
+            ("large but finite", |m| m.damped[0].shape[1] = c64::new(f64::MAX, 0.0)),
+        ];
+        for (what, spoil) in cases {
+            let mut m = modes(&asm, &ModeOptions::default()).unwrap();
+            spoil(&mut m);
+            for shapes in [Shapes::None, Shapes::Nodes, Shapes::All] {
+                let doc = modes_json_with(&asm, &m, shapes);
+                assert_eq!(doc.first_non_finite(), first_non_finite(&doc), "{what}, {shapes:?}");
+            }
+        }
+        let mut m = modes(&asm, &ModeOptions::default()).unwrap();
+        m.damped[1].shape[2] = c64::new(f64::NAN, 0.0);
+        assert_eq!(
+            modes_json_with(&asm, &m, Shapes::All).first_non_finite().as_deref(),
+            Some("damped[1].shape[2].magnitude")
+        );
+        assert_eq!(modes_json_with(&asm, &m, Shapes::Nodes).first_non_finite(), None);
+    }
 
     #[test]
     fn report_small_angles_print_without_negative_zero() {
@@ -245,6 +285,42 @@ where
 {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_seq((self.0)())
+    }
+}
+
+impl ModesJson<'_> {
+    /// The first non-finite number of the document (as [`crate::report::finite::first_non_finite`] finds it, by
+    /// its path), with the shape lists checked on the numbers behind them instead of through the serialiser: a
+    /// finite angle is written as it is, and a complex entry of finite parts has a finite phase and, when neither
+    /// part exceeds f64::MAX/2, a finite magnitude (at most √2 times the larger part).
+    ///
+    /// Why: the generic walk computes every magnitude and phase of the document once more before it is
+    /// written: 3·10⁷ of them on the 10⁶-inertia chain, as long as the writing itself.
+    pub fn first_non_finite(&self) -> Option<String> {
+        let bare = ModesJson { asm: self.asm, m: self.m, shapes: Shapes::None };
+        if let Some(path) = crate::report::finite::first_non_finite(&bare) {
+            return Some(path);
+        }
+        if self.shapes != Shapes::None {
+            for (i, u) in self.m.undamped.iter().enumerate() {
+                if let Some(k) = u.shape.iter().position(|a| !a.is_finite()) {
+                    return Some(format!("undamped[{i}].shape[{k}].angle"));
+                }
+            }
+        }
+        if self.shapes == Shapes::All {
+            let half = f64::MAX / 2.0;
+            for (i, d) in self.m.damped.iter().enumerate() {
+                let bad = |a: &c64| {
+                    let finite = a.re.is_finite() && a.im.is_finite();
+                    !finite || (a.re.abs().max(a.im.abs()) > half && !a.norm().is_finite())
+                };
+                if let Some(k) = d.shape.iter().position(bad) {
+                    return Some(format!("damped[{i}].shape[{k}].magnitude"));
+                }
+            }
+        }
+        None
     }
 }
 
