@@ -249,10 +249,10 @@ fn modes(
     let names: Vec<String> = model.nodes.iter().map(|n| n.name.clone()).collect();
     let draw =
         || plot::mode_shapes_along_svg(Some(&asm), &m, &names, 6, &format!("Undamped mode shapes — {}", model.name));
-    // the tables print no shapes: the document that is checked for non-finite numbers (and not printed) then
-    // leaves them out too; the JSON's shapes are checked on their numbers (on the 10⁶-inertia chain the generic
-    // walk over 3·10⁷ magnitudes and phases took 8 s)
-    let doc = rl::modes_json_with(&asm, &m, if out.json { shapes } else { rl::Shapes::None });
+    // the tables print the undamped shapes' largest angles but no damped shape: the document checked for
+    // non-finite numbers (and not printed) then holds the undamped angles only; the JSON's shapes are checked on
+    // their numbers (on the 10⁶-inertia chain the generic walk over 3·10⁷ magnitudes and phases took 8 s)
+    let doc = rl::modes_json_with(&asm, &m, if out.json { shapes } else { rl::Shapes::Nodes });
     non_finite_at(doc.first_non_finite())?;
     emit(out, text, doc, Some(&u), Some(&draw), 0, None, Staged::default())
 }

@@ -357,10 +357,12 @@ impl SymmetricLdlt {
         let r = &mut self.residual;
         r.copy_from_slice(b);
         let bnorm = b.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
-        let mut xnorm = 0.0f64;
+        // `max` passes over a NaN, so finiteness is tested apart (a solution of NaNs has a finite residual norm)
+        let (mut xnorm, mut finite) = (0.0f64, true);
         for j in 0..s.n {
             let xj = x[s.perm_inv[j]];
             xnorm = xnorm.max(abs1(xj));
+            finite &= xj.re.is_finite() && xj.im.is_finite();
             for p in cp[j]..cp[j + 1] {
                 r[ri[p]] -= self.values[p] * xj;
             }
@@ -370,7 +372,7 @@ impl SymmetricLdlt {
         }
         let rnorm = r.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
         let denom = self.norm * xnorm + bnorm;
-        if !(rnorm.is_finite() && xnorm.is_finite()) || denom == 0.0 {
+        if !(finite && rnorm.is_finite() && xnorm.is_finite()) || denom == 0.0 {
             return Ok(f64::INFINITY);
         }
         Ok(rnorm / denom)
@@ -407,7 +409,8 @@ impl SymmetricLdlt {
         let xnorm = x.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
         let bnorm = b.iter().map(|v| abs1(*v)).fold(0.0, f64::max);
         let be = rnorm / (self.norm * xnorm + bnorm);
-        Ok(if be.is_finite() { be } else { f64::INFINITY })
+        let finite = x.iter().all(|v| v.re.is_finite() && v.im.is_finite());
+        Ok(if finite && be.is_finite() { be } else { f64::INFINITY })
     }
 }
 
@@ -477,6 +480,25 @@ mod tests {
             let want = (0..n).filter(|&j| 2.0 - 2.0 * (j as f64 * std::f64::consts::PI / n as f64).cos() < c).count();
             assert_eq!(ldlt.negative_pivots().unwrap().0, want, "c = {c}");
         }
+    }
+
+    /// `max` passes over a NaN: a right-hand side with one makes a solution of NaNs whose residual norm, taken
+    /// with `max`, is finite; the backward error must still be ∞ (then the caller takes the LU, which fails).
+    #[test]
+    fn a_solution_with_a_nan_is_never_accepted() {
+        let (pattern, z) = tree(3.0);
+        let n = pattern.n();
+        let mut f = SymmetricLdlt::new(&pattern).unwrap().unwrap();
+        f.factor(&z).unwrap();
+        let mut b: Vec<c64> = (0..n).map(|i| c64::new(1.0 + i as f64, 0.0)).collect();
+        b[3] = c64::new(f64::NAN, 0.0);
+        for skip in [0.0, 1.0] {
+            let mut x = b.clone();
+            let be = f.solve_checked(&mut x, skip).unwrap();
+            assert!(be.is_infinite(), "skip {skip}: backward error {be}");
+        }
+        let mut x = vec![c64::new(0.0, 0.0); n];
+        assert!(f.refine(&b, &mut x).unwrap().is_infinite());
     }
 
     #[test]

@@ -70,8 +70,8 @@ impl ZSolver {
 
     /// [`ZSolver::solve`] for [`LANES`] matrices at once, lane `l` of `z` holding the values of the l-th: the
     /// LDLᵀ of every lane interleaved ([`LdltLanes`]), each lane's result the scalar one to the last bit; a lane
-    /// that is not symmetric, meets a zero pivot or misses the backward-error tolerance is solved again by
-    /// [`ZSolver::solve`], exactly as it would have been alone.
+    /// that meets a zero pivot or misses the backward-error tolerance is solved again by [`ZSolver::solve`], exactly
+    /// as it would have been alone, and so is every lane when one of them is not symmetric.
     pub fn solve_lanes(&mut self, z: &[Lane], x: &mut [&mut [c64]; LANES]) -> [Result<(), ComputeError>; LANES] {
         let mut done = [false; LANES];
         if let Some(l) = self.ldlt.as_ref() {

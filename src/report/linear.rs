@@ -99,12 +99,16 @@ mod tests {
             assert_eq!(modes_json_with(&asm, &clean, shapes).first_non_finite(), None);
         }
         type Spoil = fn(&mut crate::linear::modes::Modes);
-        let cases: [(&str, Spoil); 5] = [
+        let cases: [(&str, Spoil); 6] = [
             ("undamped shape", |m| m.undamped[1].shape[2] = f64::NAN),
             ("damped shape", |m| m.damped[1].shape[2] = c64::new(0.0, f64::INFINITY)),
             ("damped magnitude", |m| m.damped[0].shape[1] = c64::new(f64::MAX, f64::MAX)),
             ("damped residual", |m| m.damped[2].residual = f64::NAN),
             ("large but finite", |m| m.damped[0].shape[1] = c64::new(f64::MAX, 0.0)),
+            ("a shape before a field", |m| {
+                m.undamped[0].shape[2] = f64::NAN;
+                m.undamped[1].omega = f64::INFINITY;
+            }),
         ];
         for (what, spoil) in cases {
             let mut m = modes(&asm, &ModeOptions::default()).unwrap();
@@ -289,36 +293,28 @@ where
 }
 
 impl ModesJson<'_> {
-    /// The first non-finite number of the document (as [`crate::report::finite::first_non_finite`] finds it, by
-    /// its path), with the shape lists checked on the numbers behind them instead of through the serialiser: a
-    /// finite angle is written as it is, and a complex entry of finite parts has a finite phase and, when neither
-    /// part exceeds f64::MAX/2, a finite magnitude (at most √2 times the larger part).
+    /// The first non-finite number of the document, by its path: what [`crate::report::finite::first_non_finite`]
+    /// of the document gives, found faster. The fields besides the shapes are walked as usual; the shapes are
+    /// checked on the numbers behind them (a finite angle is written as it is; a complex entry of finite parts has
+    /// a finite phase, and a finite magnitude when neither part exceeds f64::MAX/2, else as computed); only when
+    /// something is not finite does the generic walk run over the whole document, for the path in document order.
     ///
     /// Why: the generic walk computes every magnitude and phase of the document once more before it is
     /// written: 3·10⁷ of them on the 10⁶-inertia chain, as long as the writing itself.
     pub fn first_non_finite(&self) -> Option<String> {
         let bare = ModesJson { asm: self.asm, m: self.m, shapes: Shapes::None };
-        if let Some(path) = crate::report::finite::first_non_finite(&bare) {
-            return Some(path);
-        }
-        if self.shapes != Shapes::None {
-            for (i, u) in self.m.undamped.iter().enumerate() {
-                if let Some(k) = u.shape.iter().position(|a| !a.is_finite()) {
-                    return Some(format!("undamped[{i}].shape[{k}].angle"));
-                }
-            }
-        }
-        if self.shapes == Shapes::All {
+        let undamped_bad =
+            || self.shapes != Shapes::None && self.m.undamped.iter().any(|u| u.shape.iter().any(|a| !a.is_finite()));
+        let damped_bad = || {
             let half = f64::MAX / 2.0;
-            for (i, d) in self.m.damped.iter().enumerate() {
-                let bad = |a: &c64| {
-                    let finite = a.re.is_finite() && a.im.is_finite();
-                    !finite || (a.re.abs().max(a.im.abs()) > half && !a.norm().is_finite())
-                };
-                if let Some(k) = d.shape.iter().position(bad) {
-                    return Some(format!("damped[{i}].shape[{k}].magnitude"));
-                }
-            }
+            let bad = |a: &c64| {
+                let finite = a.re.is_finite() && a.im.is_finite();
+                !finite || (a.re.abs().max(a.im.abs()) > half && !a.norm().is_finite())
+            };
+            self.shapes == Shapes::All && self.m.damped.iter().any(|d| d.shape.iter().any(bad))
+        };
+        if crate::report::finite::first_non_finite(&bare).is_some() || undamped_bad() || damped_bad() {
+            return crate::report::finite::first_non_finite(self);
         }
         None
     }

@@ -270,6 +270,7 @@ impl LdltLanes {
         let mut bnorm = [0.0f64; LANES];
         let mut xnorm = [0.0f64; LANES];
         let mut rnorm = [0.0f64; LANES];
+        let mut finite = [true; LANES];
         if measured.iter().any(|&m| m) {
             let r = &mut self.residual;
             for (i, ri) in r.iter_mut().enumerate() {
@@ -286,6 +287,7 @@ impl LdltLanes {
                 let a = xj.abs1();
                 for l in 0..LANES {
                     xnorm[l] = xnorm[l].max(a[l]);
+                    finite[l] &= xj.re[l].is_finite() & xj.im[l].is_finite();
                 }
                 for p in cp[j]..cp[j + 1] {
                     r[ri[p]] -= values[p] * xj;
@@ -307,7 +309,7 @@ impl LdltLanes {
                 if x.iter().all(|v| v.re[l].is_finite() && v.im[l].is_finite()) { self.bound[l] } else { f64::INFINITY }
             } else {
                 let denom = self.norm[l] * xnorm[l] + bnorm[l];
-                if !(rnorm[l].is_finite() && xnorm[l].is_finite()) || denom == 0.0 {
+                if !(finite[l] && rnorm[l].is_finite() && xnorm[l].is_finite()) || denom == 0.0 {
                     f64::INFINITY
                 } else {
                     rnorm[l] / denom
@@ -382,6 +384,21 @@ mod tests {
             for l in 0..LANES {
                 assert!(be[l] >= 0.0, "lane {l}");
                 assert_eq!(xv[l], b.as_slice(), "lane {l} kept its right-hand side");
+            }
+        }
+        // a right-hand side with a NaN: its solution is never accepted, in either branch, and b is kept
+        let mut nan_b = b.clone();
+        nan_b[3] = c64::new(f64::NAN, 0.0);
+        for skip in [0.0, 1.0] {
+            let mut lanes = LdltLanes::new(&scalar);
+            lanes.factor(&values);
+            let mut xs: Vec<Vec<c64>> = vec![nan_b.clone(); LANES];
+            let mut it = xs.iter_mut();
+            let mut xv: [&mut [c64]; LANES] = std::array::from_fn(|_| it.next().unwrap().as_mut_slice());
+            let be = lanes.solve_checked(&values, &mut xv, skip, 1e-14);
+            for l in 0..LANES {
+                assert!(be[l].is_infinite(), "lane {l}, skip {skip}: {}", be[l]);
+                assert!(xv[l][3].re.is_nan() && xv[l][0] == nan_b[0], "lane {l} kept its right-hand side");
             }
         }
         // a lane made unsymmetric is reported so, the others not
